@@ -1,0 +1,1 @@
+//! headsteer: steer a humanoid robot by its head.
