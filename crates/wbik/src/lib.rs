@@ -1,1 +1,20 @@
-//! Robot model, kinematics and whole-body IK.
+//! Robot model, whole-body kinematics and strict-priority inverse kinematics.
+//!
+//! - [`Model`]: the static robot loaded from URDF (a tree of bodies on a floating base);
+//! - [`Data`]: per-evaluation scratch, so kinematics does not allocate;
+//! - [`RobotConfig`]: the frames, half-sitting posture and feet a controller needs;
+//! - [`builtin`]: the project's HRP-2-class humanoid.
+//!
+//! Units are SI (m, kg, s, rad); world z is up, x forward.
+
+mod config;
+mod error;
+mod kinematics;
+mod model;
+
+pub mod builtin;
+
+pub use config::{FeetConfig, FrameNames, Robot, RobotConfig};
+pub use error::ModelError;
+pub use kinematics::Data;
+pub use model::{Body, Frame, FrameId, Joint, JointKind, JointLimits, Model, Pose};

@@ -1,0 +1,204 @@
+//! The robot config (TOML) that tells a controller which frames matter, the half-sitting
+//! posture and the sole size. Sections this crate does not own (e.g. `[stepping]`) are kept as
+//! text for the crates that do.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::error::ModelError;
+use crate::kinematics::Data;
+use crate::model::{FrameId, Model, Pose};
+
+/// Link names of the frames a head-steering controller needs.
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameNames {
+    /// The floating base link (the URDF root).
+    pub base: String,
+    /// Waist (pelvis) link.
+    pub waist: String,
+    /// Chest link.
+    pub chest: String,
+    /// Head link: the frame the user steers.
+    pub head: String,
+    /// Head camera frame (x forward, z up).
+    pub head_camera: String,
+    /// Left sole frame: on the sole plane, x forward, z up.
+    pub left_sole: String,
+    /// Right sole frame.
+    pub right_sole: String,
+}
+
+/// Sole rectangle, centred on the sole frame.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeetConfig {
+    /// Length along the sole's x (m).
+    pub length: f64,
+    /// Width along the sole's y (m).
+    pub width: f64,
+}
+
+#[derive(Deserialize)]
+struct RawConfig {
+    name: String,
+    urdf: PathBuf,
+    frames: FrameNames,
+    #[serde(default)]
+    half_sitting: BTreeMap<String, f64>,
+    feet: FeetConfig,
+}
+
+/// A robot's controller-facing description, read from TOML.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotConfig {
+    /// Robot name.
+    pub name: String,
+    /// The URDF path, resolved against the config file's folder.
+    pub urdf: PathBuf,
+    /// The frames the controller uses.
+    pub frames: FrameNames,
+    /// Half-sitting joint angles by joint name, degrees (joints not listed are 0).
+    pub half_sitting_deg: BTreeMap<String, f64>,
+    /// Sole size.
+    pub feet: FeetConfig,
+    /// The whole TOML text, for the sections other crates own.
+    pub source: String,
+}
+
+impl RobotConfig {
+    /// Parses config text; a relative `urdf` path is resolved against `base_dir`.
+    pub fn from_toml_str(text: &str, base_dir: Option<&Path>) -> Result<RobotConfig, ModelError> {
+        let raw: RawConfig = toml::from_str(text).map_err(|e| {
+            ModelError::Config(e.message().lines().next().unwrap_or("invalid TOML").to_string())
+        })?;
+        let urdf = match base_dir {
+            Some(d) if raw.urdf.is_relative() => d.join(&raw.urdf),
+            _ => raw.urdf,
+        };
+        let f = raw.feet;
+        if !(f.length.is_finite() && f.width.is_finite() && f.length > 0.0 && f.width > 0.0) {
+            return Err(ModelError::Config("feet length and width must be positive".into()));
+        }
+        if let Some((k, _)) = raw.half_sitting.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(ModelError::Config(format!("half_sitting.{k} is not a finite number")));
+        }
+        Ok(RobotConfig {
+            name: raw.name,
+            urdf,
+            frames: raw.frames,
+            half_sitting_deg: raw.half_sitting,
+            feet: raw.feet,
+            source: text.to_string(),
+        })
+    }
+
+    /// Reads a config file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<RobotConfig, ModelError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ModelError::Io { path: path.to_path_buf(), reason: e.to_string() })?;
+        RobotConfig::from_toml_str(&text, path.parent())
+    }
+
+    /// Checks the config against a model: frames exist, the base frame is the root, and the
+    /// half-sitting joints exist and lie within their limits.
+    pub fn validate(&self, model: &Model) -> Result<(), ModelError> {
+        let f = &self.frames;
+        for name in
+            [&f.base, &f.waist, &f.chest, &f.head, &f.head_camera, &f.left_sole, &f.right_sole]
+        {
+            model.frame_id(name).map_err(|_| {
+                ModelError::Config(format!("frame '{name}' is not a link of the URDF"))
+            })?;
+        }
+        if model.frames()[model.frame_id(&f.base)?.0].body != 0 {
+            return Err(ModelError::Config(format!(
+                "base frame '{}' is not the URDF root '{}'",
+                f.base,
+                model.bodies()[0].name
+            )));
+        }
+        self.half_sitting_q(model).map(|_| ())
+    }
+
+    /// Half-sitting joint positions (rad), in q order.
+    pub fn half_sitting_q(&self, model: &Model) -> Result<Vec<f64>, ModelError> {
+        let mut q = vec![0.0; model.nq()];
+        for (name, deg) in &self.half_sitting_deg {
+            let i = model.joint_index(name).map_err(|_| {
+                ModelError::Config(format!("half_sitting names unknown joint '{name}'"))
+            })?;
+            let v = deg.to_radians();
+            let l = model.joints()[i].limits;
+            if v < l.lower || v > l.upper {
+                return Err(ModelError::Config(format!(
+                    "half_sitting.{name} = {deg}° is outside the joint limits"
+                )));
+            }
+            q[i] = v;
+        }
+        Ok(q)
+    }
+
+    /// The half-sitting configuration: joint positions and the base pose that puts the soles on
+    /// the ground (z = 0) with their midpoint at the world origin, the base not rotated.
+    pub fn half_sitting(&self, model: &Model) -> Result<(Pose, Vec<f64>), ModelError> {
+        let q = self.half_sitting_q(model)?;
+        let mut data = Data::new(model);
+        model.forward_kinematics(&mut data, &Pose::identity(), &q)?;
+        let (l, r) = self.sole_ids(model)?;
+        let mid =
+            (data.frame_pose(l).translation.vector + data.frame_pose(r).translation.vector) / 2.0;
+        Ok((Pose::translation(-mid.x, -mid.y, -mid.z), q))
+    }
+
+    /// Frame ids of the left and right soles.
+    pub fn sole_ids(&self, model: &Model) -> Result<(FrameId, FrameId), ModelError> {
+        Ok((model.frame_id(&self.frames.left_sole)?, model.frame_id(&self.frames.right_sole)?))
+    }
+}
+
+/// A loaded robot: model, config and the URDF text they came from.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    /// Kinematic and inertial model.
+    pub model: Model,
+    /// Controller-facing config, validated against the model.
+    pub config: RobotConfig,
+    /// The URDF text (for simulators and log viewers).
+    pub urdf: String,
+}
+
+impl Robot {
+    /// Loads a robot from its config file; the URDF path is taken from the config.
+    pub fn load(config_path: impl AsRef<Path>) -> Result<Robot, ModelError> {
+        let config = RobotConfig::from_file(config_path)?;
+        let urdf = std::fs::read_to_string(&config.urdf)
+            .map_err(|e| ModelError::Io { path: config.urdf.clone(), reason: e.to_string() })?;
+        Robot::from_parts(&urdf, config)
+    }
+
+    /// Loads a robot from a URDF file and a config file (the config's own `urdf` entry is
+    /// replaced by `urdf_path`).
+    pub fn load_with_urdf(
+        urdf_path: impl AsRef<Path>,
+        config_path: impl AsRef<Path>,
+    ) -> Result<Robot, ModelError> {
+        let mut config = RobotConfig::from_file(config_path)?;
+        let path = urdf_path.as_ref();
+        let urdf = std::fs::read_to_string(path)
+            .map_err(|e| ModelError::Io { path: path.to_path_buf(), reason: e.to_string() })?;
+        config.urdf = path.to_path_buf();
+        Robot::from_parts(&urdf, config)
+    }
+
+    /// Builds a robot from URDF text and a parsed config.
+    pub fn from_parts(urdf: &str, config: RobotConfig) -> Result<Robot, ModelError> {
+        let model = Model::from_urdf_str(urdf)?;
+        config.validate(&model)?;
+        Ok(Robot { model, config, urdf: urdf.to_string() })
+    }
+}

@@ -1,0 +1,212 @@
+//! Bad input gives a clear error naming the problem, never a panic.
+
+use wbik::{Data, Model, ModelError, Pose, RobotConfig};
+
+const LINK: &str = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
+
+fn link(name: &str) -> String {
+    format!(r#"<link name="{name}">{LINK}</link>"#)
+}
+
+fn joint(name: &str, kind: &str, parent: &str, child: &str, extra: &str) -> String {
+    format!(
+        r#"<joint name="{name}" type="{kind}"><origin xyz="0 0 0.1" rpy="0 0 0"/><parent link="{parent}"/><child link="{child}"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="10" velocity="1"/>{extra}</joint>"#
+    )
+}
+
+fn robot(body: &str) -> String {
+    format!(r#"<?xml version="1.0"?><robot name="t">{body}</robot>"#)
+}
+
+fn err(text: &str) -> ModelError {
+    Model::from_urdf_str(text).expect_err("must be refused")
+}
+
+#[test]
+fn missing_file() {
+    let e = Model::from_urdf_file("/nonexistent/robot.urdf").unwrap_err();
+    assert!(matches!(e, ModelError::Io { .. }), "{e}");
+    assert!(e.to_string().contains("/nonexistent/robot.urdf"));
+}
+
+#[test]
+fn xml_errors() {
+    for text in
+        ["", "not xml at all", "<robot name=\"x\"><link name=\"a\">", "<robot><link/></robot>"]
+    {
+        let e = err(text);
+        assert!(matches!(e, ModelError::Urdf(_) | ModelError::Empty), "{text:?}: {e}");
+        assert!(!e.to_string().contains('\n'), "one-line message");
+    }
+}
+
+#[test]
+fn joint_with_missing_links() {
+    let e = err(&robot(&format!("{}{}", link("a"), joint("j", "revolute", "a", "ghost", ""))));
+    assert_eq!(
+        e,
+        ModelError::MissingLink { joint: "j".into(), role: "child", link: "ghost".into() }
+    );
+    let e = err(&robot(&format!("{}{}", link("a"), joint("j", "revolute", "nobody", "a", ""))));
+    assert!(e.to_string().contains("parent link 'nobody'"), "{e}");
+}
+
+#[test]
+fn cycles_and_roots() {
+    // Two roots.
+    let e = err(&robot(&format!("{}{}", link("a"), link("b"))));
+    assert!(matches!(e, ModelError::Roots(_)) && e.to_string().contains("a, b"), "{e}");
+    // A cycle b -> c -> b next to a lone root a.
+    let e = err(&robot(&format!(
+        "{}{}{}{}{}",
+        link("a"),
+        link("b"),
+        link("c"),
+        joint("j1", "revolute", "b", "c", ""),
+        joint("j2", "revolute", "c", "b", "")
+    )));
+    assert!(matches!(e, ModelError::Cycle(_)), "{e}");
+    // Every link has a parent: no root at all.
+    let e = err(&robot(&format!(
+        "{}{}{}{}",
+        link("a"),
+        link("b"),
+        joint("j1", "revolute", "a", "b", ""),
+        joint("j2", "revolute", "b", "a", "")
+    )));
+    assert!(matches!(e, ModelError::Roots(_)), "{e}");
+    // A link with two parents.
+    let e = err(&robot(&format!(
+        "{}{}{}{}{}",
+        link("a"),
+        link("b"),
+        link("c"),
+        joint("j1", "revolute", "a", "c", ""),
+        joint("j2", "revolute", "b", "c", "")
+    )));
+    assert_eq!(e, ModelError::MultipleParents("c".into()));
+}
+
+#[test]
+fn zero_axis_and_unsupported_joints() {
+    let zero = robot(&format!(
+        r#"{}{}<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+        link("a"),
+        link("b")
+    ));
+    assert_eq!(err(&zero), ModelError::ZeroAxis("j".into()));
+    for kind in ["floating", "planar"] {
+        let e =
+            err(&robot(&format!("{}{}{}", link("a"), link("b"), joint("j", kind, "a", "b", ""))));
+        assert!(matches!(e, ModelError::UnsupportedJoint { .. }), "{e}");
+        assert!(e.to_string().contains(kind));
+    }
+    let mimic = joint("m", "revolute", "a", "c", r#"<mimic joint="j" multiplier="1"/>"#);
+    let text = robot(&format!(
+        "{}{}{}{}{}",
+        link("a"),
+        link("b"),
+        link("c"),
+        joint("j", "revolute", "a", "b", ""),
+        mimic
+    ));
+    assert_eq!(err(&text), ModelError::Mimic("m".into()));
+}
+
+#[test]
+fn bad_mass_and_inertia() {
+    let mk = |mass: &str, ixx: &str| {
+        robot(&format!(
+            r#"<link name="a"><inertial><mass value="{mass}"/><inertia ixx="{ixx}" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>"#
+        ))
+    };
+    assert!(err(&mk("-1", "0.01")).to_string().contains("negative mass"));
+    assert!(err(&mk("NaN", "0.01")).to_string().contains("non-finite mass"));
+    assert!(err(&mk("1", "-0.5")).to_string().contains("positive semi-definite"));
+    assert!(err(&mk("1", "inf")).to_string().contains("non-finite inertia"));
+    assert!(err(&mk("1", "0.5")).to_string().contains("triangle"));
+    assert_eq!(err(&mk("0", "0.01")), ModelError::ZeroMass);
+}
+
+#[test]
+fn nan_in_origins_and_limits() {
+    let text = robot(&format!(
+        r#"{}{}<joint name="j" type="revolute"><origin xyz="0 NaN 0"/><parent link="a"/><child link="b"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+        link("a"),
+        link("b")
+    ));
+    assert!(matches!(err(&text), ModelError::NonFinite(s) if s.contains("joint 'j'")));
+    let text = robot(&format!(
+        r#"{}{}<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/><limit lower="1" upper="-1" effort="1" velocity="1"/></joint>"#,
+        link("a"),
+        link("b")
+    ));
+    assert!(matches!(err(&text), ModelError::InvalidLimits { .. }));
+}
+
+#[test]
+fn unknown_names_and_bad_vectors() {
+    let text =
+        robot(&format!("{}{}{}", link("a"), link("b"), joint("j", "revolute", "a", "b", "")));
+    let model = Model::from_urdf_str(&text).unwrap();
+    assert_eq!(model.frame_id("nope"), Err(ModelError::UnknownFrame("nope".into())));
+    assert_eq!(model.joint_index("nope"), Err(ModelError::UnknownJoint("nope".into())));
+    let mut data = Data::new(&model);
+    let e = model.forward_kinematics(&mut data, &Pose::identity(), &[0.0, 1.0]).unwrap_err();
+    assert_eq!(e, ModelError::Dimension { what: "q", expected: 1, got: 2 });
+    assert!(model.forward_kinematics(&mut data, &Pose::identity(), &[f64::NAN]).is_err());
+    let mut jac = nalgebra::Matrix6xX::zeros(7);
+    // Jacobians before any successful evaluation are refused.
+    let fresh = Data::new(&model);
+    assert!(model.frame_jacobian(&fresh, model.frame_id("b").unwrap(), &mut jac).is_err());
+    let mut small = nalgebra::Matrix6xX::zeros(3);
+    model.forward_kinematics(&mut data, &Pose::identity(), &[0.0]).unwrap();
+    assert!(matches!(
+        model.frame_jacobian(&data, model.frame_id("b").unwrap(), &mut small),
+        Err(ModelError::Dimension { .. })
+    ));
+}
+
+#[test]
+fn malformed_configs() {
+    let good = r#"
+name = "t"
+urdf = "t.urdf"
+[frames]
+base = "a"
+waist = "a"
+chest = "a"
+head = "b"
+head_camera = "b"
+left_sole = "a"
+right_sole = "a"
+[half_sitting]
+j = 10.0
+[feet]
+length = 0.2
+width = 0.1
+"#;
+    let text =
+        robot(&format!("{}{}{}", link("a"), link("b"), joint("j", "revolute", "a", "b", "")));
+    let model = Model::from_urdf_str(&text).unwrap();
+    let cfg = RobotConfig::from_toml_str(good, None).unwrap();
+    cfg.validate(&model).unwrap();
+    assert!((cfg.half_sitting_q(&model).unwrap()[0] - 10f64.to_radians()).abs() < 1e-15);
+    let cases = [
+        (good.replace("j = 10.0", "j = 90.0"), "outside the joint limits"),
+        (good.replace("j = 10.0", "k = 1.0"), "unknown joint 'k'"),
+        (good.replace("head = \"b\"", "head = \"zz\""), "frame 'zz'"),
+        (good.replace("base = \"a\"", "base = \"b\""), "not the URDF root"),
+        (good.replace("length = 0.2", "length = -0.2"), "positive"),
+        (good.replace("[feet]", "[feets]"), "feet"),
+        (good.replace("width = 0.1", "width = 0.1\nheight = 3"), "height"),
+        (good.replace("j = 10.0", "j = nan"), "finite"),
+        ("name = ".to_string(), ""),
+    ];
+    for (text, needle) in cases {
+        let r = RobotConfig::from_toml_str(&text, None).and_then(|c| c.validate(&model));
+        let e = r.expect_err(needle);
+        assert!(matches!(e, ModelError::Config(_)), "{e}");
+        assert!(e.to_string().contains(needle), "'{e}' should mention '{needle}'");
+    }
+}
