@@ -1,0 +1,2 @@
+//! Placeholder until the crate's bench lands.
+fn main() {}
