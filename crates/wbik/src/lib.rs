@@ -13,6 +13,7 @@ mod kinematics;
 mod model;
 
 pub mod builtin;
+pub mod ik;
 
 pub use config::{FeetConfig, FrameNames, Robot, RobotConfig};
 pub use error::ModelError;
