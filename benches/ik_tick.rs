@@ -45,7 +45,11 @@ impl Bench {
         let target = Pose::from_parts(
             Translation3::from(
                 self.head0.translation.vector
-                    + Vector3::new(a * (0.7 * t).sin(), 0.6 * a * (0.5 * t).sin(), -0.3 * a * (0.3 * t).sin().abs()),
+                    + Vector3::new(
+                        a * (0.7 * t).sin(),
+                        0.6 * a * (0.5 * t).sin(),
+                        -0.3 * a * (0.3 * t).sin().abs(),
+                    ),
             ),
             UnitQuaternion::from_euler_angles(0.0, a * (0.4 * t).sin(), 2.0 * a * (0.6 * t).sin())
                 * self.head0.rotation,

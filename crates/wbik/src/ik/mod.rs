@@ -68,9 +68,10 @@ pub struct IkSettings {
     /// Clarabel settings.
     pub qp: QpSettings,
     /// Number of top levels re-projected after integrating (default 0). Each tick then ends
-    /// with a second, dead-beat solve of those levels alone at the new configuration, which
-    /// removes the linearisation error of the step from them (the feet stay put to ~1e-9 m
-    /// even while the rest of the body moves at its velocity limits).
+    /// with a dead-beat solve of those levels alone at the new configuration (and, if more
+    /// than one, of the top level once more), which removes the linearisation error of the
+    /// step from them: the feet stay put to ~1e-9 m even while the rest of the body moves at
+    /// its velocity limits.
     pub correction_levels: usize,
 }
 
@@ -444,12 +445,20 @@ impl WholeBodyIk {
         ws.q_new.copy_from_slice(q);
         self.model.integrate(&mut b, &mut ws.q_new, &ws.v, dt)?;
         ws.total.copy_from_slice(&ws.v);
+        // Corrections: the requested top levels, then the top level alone again, since the
+        // first correction's own step (dead-beat on several levels) can be large enough to
+        // leave a linearisation error on the top level.
         let hard = self.settings.correction_levels.min(self.levels.len());
-        if hard > 0 {
+        let passes: &[usize] = match hard {
+            0 => &[],
+            1 => &[1],
+            _ => &[hard, 1],
+        };
+        for &count in passes {
             let q1 = std::mem::take(&mut self.ws.q_new);
             let ws = &mut self.ws;
             ws.spent.copy_from_slice(&ws.total);
-            let r = self.solve_levels(&b, &q1, hard, true);
+            let r = self.solve_levels(&b, &q1, count, true);
             self.ws.q_new = q1;
             r?;
             let ws = &mut self.ws;

@@ -69,6 +69,11 @@ pub struct PaperStack {
     pub left_sole: TaskId,
     /// Right sole pose task (level 1).
     pub right_sole: TaskId,
+    /// Left sole as a swing foot (level 2, beside the CoM), weight 0 until
+    /// [`PaperStack::set_swing`] selects it.
+    pub left_swing: TaskId,
+    /// Right sole as a swing foot (level 2).
+    pub right_swing: TaskId,
     /// CoM ground-projection task (level 2).
     pub com_xy: TaskId,
     /// CoM height task (level 2), weight 0 (inactive) until [`PaperStack::set_com_height`].
@@ -103,6 +108,7 @@ impl PaperStack {
         let com = data.com();
         let half_sitting = robot.config.half_sitting_q(&model)?;
         let waist_rot = data.frame_pose(waist_id).rotation;
+        // Re-project feet and CoM (then the feet once more, see `correction_levels`).
         let settings = IkSettings { correction_levels: 2, ..settings };
         let mut ik = WholeBodyIk::new(model.clone(), settings)?;
         let mut weights = vec![1.0; model.nv()];
@@ -127,6 +133,14 @@ impl PaperStack {
         let com_z = ik.add_task(
             com_level,
             Task::com(ComAxes::Z, com).with_gain(gains.com_gain).with_weights(&[0.0]),
+        )?;
+        let left_swing = ik.add_task(
+            com_level,
+            Task::frame_pose(l, pl).with_gain(gains.feet_gain).with_weights(&[0.0; 6]),
+        )?;
+        let right_swing = ik.add_task(
+            com_level,
+            Task::frame_pose(r, pr).with_gain(gains.feet_gain).with_weights(&[0.0; 6]),
         )?;
         let head = ik.add_task(
             head_level,
@@ -159,7 +173,18 @@ impl PaperStack {
                 .with_gain(gains.posture_gain)
                 .with_weights(&[gains.waist_weight; 3]),
         )?;
-        Ok(PaperStack { ik, left_sole, right_sole, com_xy, com_z, head, posture, waist })
+        Ok(PaperStack {
+            ik,
+            left_sole,
+            right_sole,
+            left_swing,
+            right_swing,
+            com_xy,
+            com_z,
+            head,
+            posture,
+            waist,
+        })
     }
 
     /// Sets the head target pose (world).
@@ -170,6 +195,14 @@ impl PaperStack {
     /// Sets the CoM ground target (world x, y).
     pub fn set_com_xy(&mut self, x: f64, y: f64) {
         self.ik.task_mut(self.com_xy).set_com_target(Vector3::new(x, y, 0.0));
+    }
+
+    /// Sets the CoM ground velocity fed forward (m/s, world x, y), e.g. from the preview
+    /// controller's CoM trajectory.
+    pub fn set_com_velocity(&mut self, vx: f64, vy: f64) {
+        let t = self.ik.task_mut(self.com_xy);
+        t.feedforward[0] = vx;
+        t.feedforward[1] = vy;
     }
 
     /// Activates the CoM height task with a target height (m); `None` releases it.
@@ -186,8 +219,26 @@ impl PaperStack {
 
     /// Sets a sole's target pose (world); `left` selects the foot.
     pub fn set_sole_target(&mut self, left: bool, pose: Pose) {
-        let id = if left { self.left_sole } else { self.right_sole };
-        self.ik.task_mut(id).set_pose_target(pose);
+        let (fixed, swing) = if left {
+            (self.left_sole, self.left_swing)
+        } else {
+            (self.right_sole, self.right_swing)
+        };
+        self.ik.task_mut(fixed).set_pose_target(pose);
+        self.ik.task_mut(swing).set_pose_target(pose);
+    }
+
+    /// Which foot swings: `None` keeps both soles in the top level (standing, double
+    /// support); `Some(left)` moves that sole down to the CoM level for a single support, so
+    /// the supporting foot is strictly above it and never gives way when the swing leg meets
+    /// a joint limit.
+    pub fn set_swing(&mut self, swing: Option<bool>) {
+        let w = |on: bool| if on { 1.0 } else { 0.0 };
+        let (l, r) = (swing == Some(true), swing == Some(false));
+        self.ik.task_mut(self.left_sole).weights.fill(w(!l));
+        self.ik.task_mut(self.right_sole).weights.fill(w(!r));
+        self.ik.task_mut(self.left_swing).weights.fill(w(l));
+        self.ik.task_mut(self.right_swing).weights.fill(w(r));
     }
 
     /// Sets the waist's target yaw (rad, world z); the waist is kept upright.

@@ -1,0 +1,480 @@
+//! The paper's control loop, one 5 ms tick at a time:
+//! filter → stepper decision → head target → strict whole-body IK → configuration.
+
+use std::sync::Arc;
+
+use jerk_filter::{FilterSettings, MinJerkFilter};
+use nalgebra::{Translation3, UnitQuaternion, Vector2, Vector3};
+use stepper::{Phase, Stepper, StepperInput, StepperOutput};
+use wbik::ik::PaperStack;
+use wbik::{Data, FrameId, Pose};
+use zmp_preview::{
+    ComState, ConvexPolygon, Feet, FootPose, Footstep, GaitSettings, PreviewGains, PreviewWalker,
+    SupportPhase, support_polygon,
+};
+
+use crate::command::Command;
+use crate::config::Config;
+use crate::error::ControllerError;
+
+/// What the controller reports after each tick. Poses and points are in the world frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Time since start (s).
+    pub time: f64,
+    /// Stepping phase after this tick.
+    pub phase: Phase,
+    /// Joint positions (rad), model order.
+    pub q: Vec<f64>,
+    /// Base (waist) pose.
+    pub base: Pose,
+    /// Head frame pose.
+    pub head: Pose,
+    /// Head target pose (what the IK is asked to reach).
+    pub head_target: Pose,
+    /// Centre of mass (m).
+    pub com: Vector3<f64>,
+    /// ZMP of the cart-table model, from the CoM motion: `p = c − (z_c/g) c̈` (m).
+    pub zmp: Vector2<f64>,
+    /// Current support: double or single on one foot.
+    pub support: SupportPhase,
+    /// Support polygon (convex hull of the supporting soles).
+    pub support_polygon: ConvexPolygon,
+    /// Current sole poses.
+    pub feet: Feet,
+    /// Steps executed so far.
+    pub steps: usize,
+    /// The raw command of this tick (after refusal: zeros).
+    pub input: [f64; 6],
+    /// The filtered command.
+    pub filtered: [f64; 6],
+    /// Whether this tick's command was refused (non-finite or out of range).
+    pub refused: bool,
+    /// Commands refused so far.
+    pub refused_total: u64,
+    /// IK or stepper failures so far (each left the configuration unchanged).
+    pub failures: u64,
+}
+
+/// The composed controller. Deterministic: the same config and commands give bit-identical
+/// states; nothing inside reads a clock.
+#[derive(Debug)]
+pub struct Controller {
+    config: Config,
+    stack: PaperStack,
+    filter: MinJerkFilter,
+    stepper: Stepper,
+    gait: GaitSettings,
+    walker: Option<PreviewWalker>,
+    /// Support feet while standing, and the walker's feet while stepping.
+    feet: Feet,
+    head_target: Pose,
+    base: Pose,
+    q: Vec<f64>,
+    half_sitting: Vec<f64>,
+    posture: Vec<f64>,
+    chest_joints: Vec<usize>,
+    chest_from: Vec<f64>,
+    data: Data,
+    ids: Frames,
+    last: StepperOutput,
+    walk_com_height: f64,
+    /// CoM target while standing: position and velocity of a critically damped second-order
+    /// follower of the support centre, so the target never jumps (the IK tracks the CoM
+    /// dead-beat, and a jump would show as a ZMP spike).
+    com_target: (Vector2<f64>, Vector2<f64>),
+    com_history: [Vector3<f64>; 2],
+    planned: Vec<Footstep>,
+    executed: Vec<Footstep>,
+    state: State,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Frames {
+    left: FrameId,
+    right: FrameId,
+    head: FrameId,
+    waist: FrameId,
+}
+
+fn yaw_of(r: &UnitQuaternion<f64>) -> f64 {
+    let x = r * Vector3::x();
+    x.y.atan2(x.x)
+}
+
+fn foot_pose(p: &Pose) -> FootPose {
+    FootPose { position: p.translation.vector, yaw: yaw_of(&p.rotation) }
+}
+
+fn sole_pose(f: &FootPose) -> Pose {
+    Pose::from_parts(
+        Translation3::from(f.position),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, f.yaw),
+    )
+}
+
+fn mean_yaw(feet: &Feet) -> f64 {
+    let (a, b) = (feet.left.yaw, feet.right.yaw);
+    a + zmp_preview::wrap_angle(b - a) / 2.0
+}
+
+impl Controller {
+    /// A controller for the robot of `config`, standing in half-sitting.
+    pub fn new(config: Config) -> Result<Controller, ControllerError> {
+        let robot = &config.robot;
+        let model = &robot.model;
+        let (base, q) = robot.config.half_sitting(model)?;
+        let half_sitting = q.clone();
+        let stack = PaperStack::new(robot, &base, &q, config.ik.clone(), &config.stack)?;
+        let c = &config.controller;
+        let filter = MinJerkFilter::new(
+            FilterSettings::default().dt(c.dt).duration(c.filter_duration).axes(6),
+        )?;
+        let stepper = Stepper::new(config.stepping.clone())?;
+        let gait = config.gait();
+        config.stepping.check_gait(&gait)?;
+        let (left, right) = robot.config.sole_ids(model)?;
+        let ids = Frames {
+            left,
+            right,
+            head: model.frame_id(&robot.config.frames.head)?,
+            waist: model.frame_id(&robot.config.frames.waist)?,
+        };
+        let chest = model.frame_id(&robot.config.frames.chest)?;
+        let chest_joints: Vec<usize> = model
+            .support(chest)
+            .iter()
+            .copied()
+            .filter(|j| !model.support(left).contains(j) && !model.support(right).contains(j))
+            .collect();
+        let mut data = Data::new(model);
+        model.forward_kinematics(&mut data, &base, &q)?;
+        let feet = Feet {
+            left: foot_pose(data.frame_pose(left)),
+            right: foot_pose(data.frame_pose(right)),
+        };
+        let head = *data.frame_pose(ids.head);
+        let com = data.com();
+        let last = StepperOutput {
+            phase: Phase::Steering,
+            lock_position_input: false,
+            stop_head: false,
+            straighten: 0.0,
+            face_yaw: None,
+            plan: None,
+            support_centre: feet.center(),
+            events: Vec::new(),
+        };
+        let gait_len = (gait.sole_length, gait.sole_width);
+        let state = State {
+            time: 0.0,
+            phase: Phase::Steering,
+            q: q.clone(),
+            base,
+            head,
+            head_target: head,
+            com,
+            zmp: com.xy(),
+            support: SupportPhase::DoubleSupport,
+            support_polygon: support_polygon(
+                &feet.left,
+                &feet.right,
+                SupportPhase::DoubleSupport,
+                gait_len.0,
+                gait_len.1,
+            ),
+            feet,
+            steps: 0,
+            input: [0.0; 6],
+            filtered: [0.0; 6],
+            refused: false,
+            refused_total: 0,
+            failures: 0,
+        };
+        let mut ctl = Controller {
+            stack,
+            filter,
+            stepper,
+            gait,
+            walker: None,
+            feet,
+            head_target: head,
+            base,
+            posture: half_sitting.clone(),
+            chest_from: vec![0.0; chest_joints.len()],
+            chest_joints,
+            half_sitting,
+            q,
+            data,
+            ids,
+            last,
+            walk_com_height: com.z,
+            com_target: (com.xy(), Vector2::zeros()),
+            com_history: [com, com],
+            planned: Vec::new(),
+            executed: Vec::new(),
+            state,
+            config,
+        };
+        ctl.stand_targets();
+        Ok(ctl)
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// The state after the last tick (or the initial one).
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// The whole-body IK stack (read-only: reports, velocities).
+    pub fn stack(&self) -> &PaperStack {
+        &self.stack
+    }
+
+    /// Every footstep planned so far, in order.
+    pub fn planned_footsteps(&self) -> &[Footstep] {
+        &self.planned
+    }
+
+    /// Every footstep executed (touched down) so far, in order.
+    pub fn executed_footsteps(&self) -> &[Footstep] {
+        &self.executed
+    }
+
+    /// Targets while standing: feet where they are, CoM over their midpoint, full head pose.
+    fn stand_targets(&mut self) {
+        let feet = self.feet;
+        self.stack.set_sole_target(true, sole_pose(&feet.left));
+        self.stack.set_sole_target(false, sole_pose(&feet.right));
+        self.stack.set_swing(None);
+        // ω = 4 rad/s: a 1 mm offset is absorbed in ~1 s with a peak acceleration of 16 mm/s².
+        let (omega, dt) = (4.0, self.config.controller.dt);
+        let (p, v) = self.com_target;
+        let acc = (feet.center() - p) * (omega * omega) - v * (2.0 * omega);
+        let v = v + acc * dt;
+        let p = p + v * dt;
+        self.com_target = (p, v);
+        self.stack.set_com_xy(p.x, p.y);
+        self.stack.set_com_velocity(v.x, v.y);
+        self.stack.set_com_height(None);
+        self.stack.set_waist_yaw(mean_yaw(&feet));
+        self.set_head_weights(true);
+    }
+
+    fn set_head_weights(&mut self, position: bool) {
+        let w = if position { 1.0 } else { 0.0 };
+        let t = self.stack.ik.task_mut(self.stack.head);
+        for r in 0..3 {
+            t.weights[r] = w;
+        }
+    }
+
+    /// One control tick. A command that is not finite or lies outside [−1, 1] is refused
+    /// (counted in the state) and treated as no input; the robot keeps standing.
+    pub fn tick(&mut self, command: &Command) -> &State {
+        let (cmd, refused) = match command.validate() {
+            Ok(()) => (*command, false),
+            Err(_) => (Command::ZERO, true),
+        };
+        match self.step(&cmd) {
+            Ok(()) => {}
+            Err(_) => self.state.failures += 1,
+        }
+        self.state.input = cmd.axes;
+        self.state.refused = refused;
+        self.state.refused_total += u64::from(refused);
+        &self.state
+    }
+
+    /// Runs a sequence of commands, calling `visit` after each tick.
+    pub fn run(&mut self, commands: &[Command], mut visit: impl FnMut(&State)) {
+        for c in commands {
+            let s = self.tick(c);
+            visit(s);
+        }
+    }
+
+    fn step(&mut self, cmd: &Command) -> Result<(), ControllerError> {
+        let c = self.config.controller.clone();
+        let dt = c.dt;
+        let time = self.state.time + dt;
+        let model = self.stack.ik.model().clone();
+        model.forward_kinematics(&mut self.data, &self.base, &self.q)?;
+        let head = *self.data.frame_pose(self.ids.head);
+        let waist = *self.data.frame_pose(self.ids.waist);
+
+        // 1. Filter. Outside steering the position axes (and roll) are locked out; head yaw
+        // and pitch still follow the user.
+        let locked = self.last.lock_position_input;
+        let mut target = cmd.axes;
+        if locked {
+            target[..4].fill(0.0);
+        }
+        if self.last.stop_head {
+            self.filter.stop();
+        }
+        let f = self.filter.step(&target)?;
+        let mut filtered = [0.0; 6];
+        filtered.copy_from_slice(f);
+
+        // 2. Stepper.
+        let head_motion =
+            (self.head_target.rotation * Vector3::new(filtered[0], filtered[1], filtered[2])).xy();
+        let walking_done = self.walker.as_ref().is_none_or(|w| w.is_done());
+        let feet_now = self.walker.as_ref().map_or(self.feet, |w| *w.planned_feet());
+        let out = self.stepper.update(&StepperInput {
+            time,
+            head_ground: head.translation.vector.xy(),
+            head_yaw: yaw_of(&head.rotation),
+            waist_yaw: yaw_of(&waist.rotation),
+            head_motion,
+            feet: feet_now,
+            walking_done,
+            head_stopped: self.filter.is_stopped(),
+        })?;
+        let entering = |p: Phase| out.phase == p && self.last.phase != p;
+        if entering(Phase::Straightening) {
+            for (k, &j) in self.chest_joints.iter().enumerate() {
+                self.chest_from[k] = self.q[j];
+            }
+        }
+        if let Some(plan) = &out.plan {
+            self.start_walk(plan)?;
+        }
+        if out.phase == Phase::Steering && self.last.phase != Phase::Steering {
+            // A plan finished: stand on the new feet, head target from where the head is.
+            if let Some(w) = self.walker.take() {
+                self.feet = *w.planned_feet();
+            }
+            self.head_target = head;
+        }
+
+        // 3. Head target by rate control in the head's own frame, on a leash to the head.
+        let w = c.max_angular_speed * dt;
+        let dr = UnitQuaternion::from_scaled_axis(Vector3::new(
+            filtered[3] * w,
+            filtered[4] * w,
+            filtered[5] * w,
+        ));
+        let rot = self.head_target.rotation * dr;
+        let lin =
+            rot * Vector3::new(filtered[0], filtered[1], filtered[2]) * (c.max_linear_speed * dt);
+        let mut p = self.head_target.translation.vector + lin;
+        let gap = p - head.translation.vector;
+        if gap.norm() > c.leash_linear {
+            p = head.translation.vector + gap * (c.leash_linear / gap.norm());
+        }
+        let mut r = rot;
+        let angle = head.rotation.angle_to(&r);
+        if angle > c.leash_angular {
+            r = head.rotation.slerp(&r, c.leash_angular / angle);
+        }
+        let standing = out.phase == Phase::Steering || out.phase == Phase::Stopping;
+        if !standing {
+            // Position follows the body; only the orientation is steered (yaw and pitch).
+            p = head.translation.vector;
+        }
+        self.head_target = Pose::from_parts(Translation3::from(p), r);
+        self.stack.set_head_target(self.head_target);
+
+        // 4. Whole-body targets for the phase.
+        let mut support = SupportPhase::DoubleSupport;
+        if standing {
+            self.stand_targets();
+        } else {
+            self.set_head_weights(false);
+            if let Some(walker) = self.walker.as_mut() {
+                let s = walker.tick();
+                support = s.phase;
+                let step_index = s.step_index;
+                self.stack.set_sole_target(true, sole_pose(&s.left_foot));
+                self.stack.set_sole_target(false, sole_pose(&s.right_foot));
+                // The supporting foot stays strictly on top; the swing foot joins the CoM level.
+                self.stack.set_swing(match s.phase {
+                    SupportPhase::SingleSupport { support } => {
+                        Some(support == zmp_preview::Foot::Right)
+                    }
+                    SupportPhase::DoubleSupport => None,
+                });
+                self.stack.set_com_xy(s.com.position.x, s.com.position.y);
+                self.stack.set_com_velocity(s.com.velocity.x, s.com.velocity.y);
+                self.com_target = (s.com.position, s.com.velocity);
+                self.stack.set_com_height(Some(self.walk_com_height));
+                let feet = Feet { left: s.left_foot, right: s.right_foot };
+                let heading = out.face_yaw.unwrap_or_else(|| mean_yaw(&feet));
+                self.stack.set_waist_yaw(heading);
+                let done = self.planned.len() - walker.steps_planned() + step_index;
+                while self.executed.len() < done {
+                    self.executed.push(self.planned[self.executed.len()]);
+                }
+            }
+        }
+        // Chest back to vertical while straightening (and held there while stepping).
+        let s = out.straighten.clamp(0.0, 1.0);
+        self.posture.copy_from_slice(&self.half_sitting);
+        if !standing {
+            for (k, &j) in self.chest_joints.iter().enumerate() {
+                self.posture[j] = (1.0 - s) * self.chest_from[k] + s * self.half_sitting[j];
+            }
+        }
+        self.stack.set_posture(&self.posture);
+
+        // 5. Whole-body IK (on error the configuration stays as it was).
+        self.stack.ik.tick(&mut self.base, &mut self.q)?;
+
+        // 6. State.
+        model.forward_kinematics(&mut self.data, &self.base, &self.q)?;
+        let com = self.data.com();
+        let acc = (com - self.com_history[0] * 2.0 + self.com_history[1]) / (dt * dt);
+        // The ground is the plane z = 0.
+        let zmp = com.xy() - acc.xy() * (com.z / self.config.preview(com.z).gravity);
+        self.com_history = [com, self.com_history[0]];
+        let feet = Feet {
+            left: foot_pose(self.data.frame_pose(self.ids.left)),
+            right: foot_pose(self.data.frame_pose(self.ids.right)),
+        };
+        let st = &mut self.state;
+        st.time = time;
+        st.phase = out.phase;
+        st.q.copy_from_slice(&self.q);
+        st.base = self.base;
+        st.head = *self.data.frame_pose(self.ids.head);
+        st.head_target = self.head_target;
+        st.com = com;
+        st.zmp = zmp;
+        st.support = support;
+        st.support_polygon = support_polygon(
+            &feet.left,
+            &feet.right,
+            support,
+            self.gait.sole_length,
+            self.gait.sole_width,
+        );
+        st.feet = feet;
+        st.steps = self.executed.len();
+        st.filtered = filtered;
+        self.last = out;
+        Ok(())
+    }
+
+    fn start_walk(&mut self, plan: &[Footstep]) -> Result<(), ControllerError> {
+        let com = self.data.com();
+        self.walk_com_height = com.z;
+        let gains = Arc::new(PreviewGains::compute(&self.config.preview(com.z))?);
+        let feet = self.walker.as_ref().map_or(self.feet, |w| *w.planned_feet());
+        let mut walker = PreviewWalker::new(gains, &self.gait, ComState::at_rest(com.xy()), feet)?;
+        for step in plan {
+            walker.push_footstep(*step)?;
+        }
+        self.planned.extend_from_slice(plan);
+        if let Some(old) = self.walker.take() {
+            self.feet = *old.planned_feet();
+        }
+        self.walker = Some(walker);
+        Ok(())
+    }
+}

@@ -1,0 +1,95 @@
+//! The command line: JSON output, errors as one line and a non-zero exit.
+
+use std::process::Command;
+
+fn headsteer(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_headsteer")).args(args).output().unwrap()
+}
+
+#[test]
+fn run_prints_one_json_object() {
+    let out = headsteer(&["run", "--scenario", "look-under-table", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_str(text.trim()).unwrap();
+    for key in [
+        "scenario",
+        "world",
+        "duration_s",
+        "steps",
+        "step_durations_s",
+        "turned_rad",
+        "base_displacement_m",
+        "com_height_start_m",
+        "com_height_min_m",
+        "com_height_drop_m",
+        "min_zmp_margin_m",
+        "joint_limit_violations",
+        "fell",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["scenario"], "look-under-table");
+    assert_eq!(v["world"], "kinematic");
+    assert!(v["com_height_drop_m"].as_f64().unwrap() >= 0.12);
+}
+
+#[test]
+fn scenarios_lists_the_three() {
+    let out = headsteer(&["scenarios"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    for name in ["turn-on-spot", "find-hidden-object", "look-under-table"] {
+        assert!(text.contains(name));
+    }
+}
+
+fn fails_with_one_line(args: &[&str], needle: &str) {
+    let out = headsteer(args);
+    assert!(!out.status.success(), "{args:?} should fail");
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    assert!(err.contains(needle), "'{err}' should mention '{needle}'");
+}
+
+#[test]
+fn bad_input_is_one_line_and_non_zero() {
+    let dir = std::env::temp_dir().join(format!("headsteer-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    fails_with_one_line(&["run", "--scenario", "no-such-scenario"], "unknown scenario");
+    let script = dir.join("bad.csv");
+    std::fs::write(&script, "0, 0, 0, 0, 0, 0, 0\n1, 0, 0, nan, 0, 0, 0\n").unwrap();
+    fails_with_one_line(&["run", "--scenario", script.to_str().unwrap()], "line 2");
+    std::fs::write(&script, "0, 0, 0, 0, 0, 0, 0\n1, 0, 0, 3, 0, 0, 0\n").unwrap();
+    fails_with_one_line(&["run", "--scenario", script.to_str().unwrap()], "outside [-1, 1]");
+    let cfg = dir.join("robot.toml");
+    std::fs::write(&cfg, "name = \"x\"\n").unwrap();
+    fails_with_one_line(
+        &["run", "--scenario", "turn-on-spot", "--config", cfg.to_str().unwrap()],
+        "config",
+    );
+    let good =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/hrp2c/hrp2c.toml"))
+            .unwrap();
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/models/hrp2c/hrp2c.urdf");
+    std::fs::write(&cfg, format!("{good}\n[controller]\nmax_linear_speed = -1.0\n")).unwrap();
+    fails_with_one_line(
+        &["run", "--scenario", "turn-on-spot", "--model", urdf, "--config", cfg.to_str().unwrap()],
+        "max_linear_speed",
+    );
+    let bad_urdf = dir.join("bad.urdf");
+    std::fs::write(&bad_urdf, "<robot name=\"x\"><link name=\"a\"></robot>").unwrap();
+    std::fs::write(&cfg, &good).unwrap();
+    fails_with_one_line(
+        &[
+            "run",
+            "--scenario",
+            "turn-on-spot",
+            "--model",
+            bad_urdf.to_str().unwrap(),
+            "--config",
+            cfg.to_str().unwrap(),
+        ],
+        "URDF",
+    );
+}
