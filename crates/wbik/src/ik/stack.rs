@@ -25,7 +25,9 @@ pub struct StackSettings {
     pub head_damping: f64,
     /// Damping of the posture level (default 1e-3).
     pub posture_damping: f64,
-    /// Weight of the waist's orientation against one joint in the posture level (default 10).
+    /// Weight of the waist's orientation against one joint in the posture level (default
+    /// 100): held firmly, so head motions do not slowly yaw the waist (which would trigger
+    /// rotation steps while the user only looks around).
     pub waist_weight: f64,
     /// Velocity weight of the joints that move neither a sole nor the head, i.e. the arms
     /// (default 100): the upper levels then balance with the legs and torso, and the arms
@@ -46,7 +48,7 @@ impl Default for StackSettings {
             hard_damping: 1e-3,
             head_damping: 0.02,
             posture_damping: 1e-3,
-            waist_weight: 10.0,
+            waist_weight: 100.0,
             arm_weight: 100.0,
             torso_posture_weight: 10.0,
         }

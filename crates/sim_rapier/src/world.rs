@@ -1,0 +1,554 @@
+//! The world: the robot, the ground and the props, stepped one control period at a time.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::Path;
+
+use nalgebra::{Isometry3, Point3, Vector3, Vector6};
+use rapier3d::dynamics::{IntegrationParameters, JointAxis, SpringCoefficients};
+use rapier3d::geometry::{ColliderBuilder, ColliderHandle, Ray};
+use rapier3d::math::Vector;
+use rapier3d::pipeline::{PhysicsWorld, QueryFilter};
+use rapier3d::prelude::RigidBodyBuilder;
+use rapier3d::utils::OrthonormalBasis;
+
+use crate::convert::{to_iso, to_na, to_pose, to_vec};
+use crate::error::SimError;
+use crate::measurement::{Fall, FallReason, FootContact, Measurement};
+use crate::robot::{self, RobotDesc, RobotHandles, TAG_GROUND, TAG_LINK, TAG_PROP};
+use crate::scene::Scene;
+use crate::settings::{Gains, SimSettings};
+
+/// Where the robot's URDF comes from.
+#[derive(Debug, Clone, Copy)]
+pub enum Urdf<'a> {
+    /// URDF XML text.
+    Text(&'a str),
+    /// A URDF file.
+    File(&'a Path),
+}
+
+/// Half size of the ground box, m (its top face is the plane z = 0).
+const GROUND_HALF: f32 = 50.0;
+const TAG_MASK: u128 = !((1u128 << 64) - 1);
+
+/// The simulated robot in its world. Joints are known by name; commands and measurements are
+/// in [`World::joint_names`] order. See the crate docs for frames and units.
+pub struct World {
+    physics: PhysicsWorld,
+    settings: SimSettings,
+    desc: RobotDesc,
+    robot: RobotHandles,
+    joint_names: Vec<String>,
+    joint_index: HashMap<String, usize>,
+    command: Vec<f64>,
+    gains: Vec<Gains>,
+    /// Body index of each foot, `[LEFT, RIGHT]`.
+    foot_body: [usize; 2],
+    ground: ColliderHandle,
+    scene: Scene,
+    props: Vec<ColliderHandle>,
+    steps: u64,
+    fall: Option<Fall>,
+    measurement: Measurement,
+}
+
+impl std::fmt::Debug for World {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("World")
+            .field("joints", &self.joint_names.len())
+            .field("time", &self.measurement.time)
+            .field("fall", &self.fall)
+            .finish_non_exhaustive()
+    }
+}
+
+impl World {
+    /// Builds the world: the URDF's robot standing at `base_pose` (pose of the root link)
+    /// with joints at `initial_q` (rad by joint name; joints not listed are at 0), its motors
+    /// holding that configuration, on a ground plane z = 0 with the scene's props.
+    ///
+    /// The caller chooses `base_pose` so that the soles are on the ground: the robot starts
+    /// exactly there, at rest (e.g. hrp2c in half-sitting: base at (0, 0, 0.6487), identity).
+    pub fn new(
+        urdf: Urdf<'_>,
+        settings: SimSettings,
+        initial_q: &BTreeMap<String, f64>,
+        base_pose: &Isometry3<f64>,
+        scene: &Scene,
+    ) -> Result<World, SimError> {
+        settings.validate()?;
+        scene.validate()?;
+        let parsed = match urdf {
+            Urdf::Text(t) => urdf_rs::read_from_string(t),
+            Urdf::File(p) => {
+                let text = std::fs::read_to_string(p)
+                    .map_err(|e| SimError::Io { path: p.to_path_buf(), reason: e.to_string() })?;
+                urdf_rs::read_from_string(&text)
+            }
+        }
+        .map_err(|e| SimError::Urdf(e.to_string()))?;
+        let desc = RobotDesc::from_urdf(&parsed)?;
+
+        let joint_names: Vec<String> = desc.joints.iter().map(|j| j.name.clone()).collect();
+        let joint_index: HashMap<String, usize> =
+            joint_names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect();
+        let mut q = vec![0.0; joint_names.len()];
+        for (name, &v) in initial_q {
+            let i = *joint_index.get(name).ok_or_else(|| SimError::UnknownJoint(name.clone()))?;
+            if !v.is_finite() {
+                return Err(SimError::NonFinite(format!("initial position of '{name}'")));
+            }
+            q[i] = v;
+        }
+        let t = base_pose.translation.vector;
+        let r = base_pose.rotation.coords;
+        if !t.iter().chain(r.iter()).all(|v| v.is_finite()) {
+            return Err(SimError::NonFinite("base pose".into()));
+        }
+        let mut foot_body = [0; 2];
+        for (k, name) in settings.feet.iter().enumerate() {
+            let link = desc
+                .link_names
+                .iter()
+                .position(|l| l == name)
+                .ok_or_else(|| SimError::UnknownLink(name.clone()))?;
+            foot_body[k] = desc.link_body[link];
+        }
+        if foot_body[0] == foot_body[1] {
+            return Err(SimError::Settings("both feet are on the same rigid body".into()));
+        }
+
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vector::new(0.0, 0.0, -9.81);
+        physics.integration_parameters = integration_parameters(&settings);
+
+        let ground_body = physics.bodies.insert(RigidBodyBuilder::fixed().build());
+        let ground = physics.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(GROUND_HALF, GROUND_HALF, 0.5)
+                .translation(Vector::new(0.0, 0.0, -0.5))
+                .friction(settings.friction as f32)
+                .restitution(0.0)
+                .user_data(TAG_GROUND)
+                .build(),
+            ground_body,
+            &mut physics.bodies,
+        );
+        let scene_body = physics.bodies.insert(RigidBodyBuilder::fixed().build());
+        let mut props = Vec::with_capacity(scene.props().len());
+        for (i, p) in scene.props().iter().enumerate() {
+            let h = p.half_extents;
+            let c = ColliderBuilder::cuboid(h.x as f32, h.y as f32, h.z as f32)
+                .position(to_pose(&p.pose))
+                .friction(settings.friction as f32)
+                .restitution(0.0)
+                .user_data(TAG_PROP | i as u128)
+                .build();
+            props.push(physics.colliders.insert_with_parent(c, scene_body, &mut physics.bodies));
+        }
+
+        let robot = desc.build(&mut physics, &settings, &q, base_pose)?;
+        // A step of zero length registers the bodies, and computes the contacts and the
+        // scene-query tree of the initial state; no time passes, nothing moves.
+        physics.integration_parameters.dt = 0.0;
+        physics.step();
+        physics.integration_parameters.dt = settings.dt as f32;
+
+        let gains = joint_names.iter().map(|n| settings.gains_for(n)).collect();
+        let n = joint_names.len();
+        let mut world = World {
+            physics,
+            settings,
+            desc,
+            robot,
+            joint_names,
+            joint_index,
+            command: q,
+            gains,
+            foot_body,
+            ground,
+            scene: scene.clone(),
+            props,
+            steps: 0,
+            fall: None,
+            measurement: Measurement {
+                time: 0.0,
+                q: vec![0.0; n],
+                qdot: vec![0.0; n],
+                tau: vec![0.0; n],
+                base_pose: *base_pose,
+                base_twist: Vector6::zeros(),
+                feet: [FootContact::NONE; 2],
+                cop: None,
+                total_normal_force: 0.0,
+                fall: None,
+            },
+        };
+        world.measure();
+        Ok(world)
+    }
+
+    /// Joint names in the world's order (the URDF's order of movable joints): the order of
+    /// commands and of [`Measurement::q`].
+    pub fn joint_names(&self) -> &[String] {
+        &self.joint_names
+    }
+
+    /// Index of joint `name` in the world's order.
+    pub fn joint_index(&self, name: &str) -> Result<usize, SimError> {
+        self.joint_index.get(name).copied().ok_or_else(|| SimError::UnknownJoint(name.into()))
+    }
+
+    /// A full command from positions by name (rad): the last command with the named joints
+    /// replaced.
+    pub fn command_from_names(
+        &self,
+        positions: &BTreeMap<String, f64>,
+    ) -> Result<Vec<f64>, SimError> {
+        let mut c = self.command.clone();
+        for (name, &v) in positions {
+            c[self.joint_index(name)?] = v;
+        }
+        Ok(c)
+    }
+
+    /// The last command (the motors' targets), world order, rad.
+    pub fn command(&self) -> &[f64] {
+        &self.command
+    }
+
+    /// The settings the world was built with.
+    pub fn settings(&self) -> &SimSettings {
+        &self.settings
+    }
+
+    /// The scene's props.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.settings.dt
+    }
+
+    /// The measurement of the last control period (at construction: the initial state, with
+    /// no contact forces yet).
+    pub fn measurement(&self) -> &Measurement {
+        &self.measurement
+    }
+
+    /// Advances one control period (`dt · substeps`) with the motors tracking `command`
+    /// (joint positions in [`World::joint_names`] order, rad), and returns the measurement.
+    /// A command of the wrong length or with a non-finite value is refused and nothing moves.
+    /// A fallen robot keeps being simulated; [`Measurement::fall`] stays set.
+    pub fn step(&mut self, command: &[f64]) -> Result<&Measurement, SimError> {
+        if command.len() != self.joint_names.len() {
+            return Err(SimError::CommandLength {
+                expected: self.joint_names.len(),
+                got: command.len(),
+            });
+        }
+        if let Some(i) = command.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::NonFinite(format!("command for '{}'", self.joint_names[i])));
+        }
+        self.command.copy_from_slice(command);
+        self.apply_motor_targets();
+        for _ in 0..self.settings.substeps {
+            self.physics.step();
+            self.steps += 1;
+            self.detect_fall();
+        }
+        self.measure();
+        Ok(&self.measurement)
+    }
+
+    /// Sets one joint's PD gains from the next step on (zero gains make it limp).
+    pub fn set_joint_gains(
+        &mut self,
+        joint: &str,
+        stiffness: f64,
+        damping: f64,
+    ) -> Result<(), SimError> {
+        let i = self.joint_index(joint)?;
+        let g = Gains::new(stiffness, damping);
+        if !(g.stiffness.is_finite()
+            && g.damping.is_finite()
+            && g.stiffness >= 0.0
+            && g.damping >= 0.0)
+        {
+            return Err(SimError::Settings(format!("gains of '{joint}' must be finite and >= 0")));
+        }
+        self.gains[i] = g;
+        Ok(())
+    }
+
+    /// An external force on the base (at its centre of mass), world frame, N, applied at every
+    /// physics step until changed; zero removes it. For pushes and disturbance tests.
+    pub fn set_base_force(&mut self, force: &Vector3<f64>) -> Result<(), SimError> {
+        if !force.iter().all(|v| v.is_finite()) {
+            return Err(SimError::NonFinite("base force".into()));
+        }
+        let rb = &mut self.physics.bodies[self.robot.bodies[0]];
+        rb.reset_forces(true);
+        rb.add_force(to_vec(force), true);
+        Ok(())
+    }
+
+    /// Total mass of the robot, kg (from Rapier's bodies).
+    pub fn total_mass(&self) -> f64 {
+        robot::com(&self.physics, &self.robot.bodies).0
+    }
+
+    /// Centre of mass of the robot, world frame, m (ground truth from Rapier's bodies; not a
+    /// sensor reading).
+    pub fn com(&self) -> Vector3<f64> {
+        robot::com(&self.physics, &self.robot.bodies).1
+    }
+
+    /// Pose of link `name` (any URDF link, fixed ones included), world frame.
+    pub fn link_pose(&self, name: &str) -> Result<Isometry3<f64>, SimError> {
+        let i = self
+            .desc
+            .link_names
+            .iter()
+            .position(|l| l == name)
+            .ok_or_else(|| SimError::UnknownLink(name.into()))?;
+        let body =
+            to_iso(self.physics.bodies[self.robot.bodies[self.desc.link_body[i]]].position());
+        Ok(body * self.desc.link_in_body[i])
+    }
+
+    /// Whether prop `prop` would be seen by a camera at `camera` (x forward, y left, z up):
+    /// one of its sample points (its centre and its 8 corners pulled 10% towards the centre)
+    /// lies inside the view frustum (`h_fov`, `v_fov`: full opening angles, rad; within
+    /// `max_range`, m) with the ray from the camera to it blocked by no other prop. The
+    /// robot's own colliders and the ground are not obstacles.
+    pub fn is_visible(
+        &self,
+        camera: &Isometry3<f64>,
+        h_fov: f64,
+        v_fov: f64,
+        max_range: f64,
+        prop: &str,
+    ) -> Result<bool, SimError> {
+        let target = self
+            .scene
+            .props()
+            .iter()
+            .position(|p| p.name == prop)
+            .ok_or_else(|| SimError::UnknownProp(prop.into()))?;
+        let nums = [h_fov, v_fov, max_range];
+        if !nums.iter().all(|v| v.is_finite())
+            || camera.translation.vector.iter().any(|v| !v.is_finite())
+        {
+            return Err(SimError::NonFinite("camera or field of view".into()));
+        }
+        let p = &self.scene.props()[target];
+        let mut samples = vec![Point3::origin()];
+        for k in 0..8 {
+            let s = |bit: i32| if k & bit == 0 { -0.9 } else { 0.9 };
+            let h = p.half_extents;
+            samples.push(Point3::new(s(1) * h.x, s(2) * h.y, s(4) * h.z));
+        }
+        let target_handle = self.props[target];
+        let is_obstacle = |h: ColliderHandle, c: &rapier3d::geometry::Collider| {
+            h != target_handle && (c.user_data & TAG_MASK) == TAG_PROP
+        };
+        let query =
+            self.physics.query_pipeline_with_filter(QueryFilter::default().predicate(&is_obstacle));
+        let origin = camera.translation.vector;
+        for s in &samples {
+            let w = p.pose * s;
+            let local = camera.inverse_transform_point(&w);
+            let dist = local.coords.norm();
+            if local.x <= 0.0
+                || dist > max_range
+                || local.y.atan2(local.x).abs() > h_fov / 2.0
+                || local.z.atan2(local.x).abs() > v_fov / 2.0
+            {
+                continue;
+            }
+            let dir = (w.coords - origin) / dist;
+            let ray = Ray::new(to_vec(&origin), to_vec(&dir));
+            if query.cast_ray(&ray, dist as f32, true).is_none() {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+
+    fn apply_motor_targets(&mut self) {
+        let Some(mb) = self.physics.multibody_joints.get_multibody_mut(self.robot.multibody) else {
+            return;
+        };
+        for (j, jd) in self.desc.joints.iter().enumerate() {
+            if let Some(link) = mb.link_mut(self.robot.joint_link[j]) {
+                let g = self.gains[j];
+                link.joint
+                    .data
+                    .set_motor_position(
+                        jd.axis,
+                        self.command[j] as f32,
+                        g.stiffness as f32,
+                        g.damping as f32,
+                    )
+                    .set_motor_max_force(jd.axis, robot::motor_force_bound(g, jd.effort));
+            }
+        }
+    }
+
+    /// Falls, checked after every physics step so the reported time is exact to `dt`.
+    fn detect_fall(&mut self) {
+        if self.fall.is_some() {
+            return;
+        }
+        let time = self.time();
+        let base = self.physics.bodies[self.robot.bodies[0]].position();
+        let height = f64::from(base.translation.z);
+        let up = base.rotation * Vector::Z;
+        let tilt = f64::from(up.z.clamp(-1.0, 1.0)).acos();
+        let reason = if height < self.settings.fall_base_height {
+            Some(FallReason::BaseTooLow { height })
+        } else if tilt > self.settings.fall_tilt {
+            Some(FallReason::Tilted { angle: tilt })
+        } else {
+            self.link_on_ground().map(|link| FallReason::LinkTouchedGround { link })
+        };
+        if let Some(reason) = reason {
+            self.fall = Some(Fall { time, reason });
+        }
+    }
+
+    /// The first link other than the feet that pushes on the ground.
+    fn link_on_ground(&self) -> Option<String> {
+        for pair in self.physics.narrow_phase.contact_pairs_with(self.ground) {
+            let other = if pair.collider1 == self.ground { pair.collider2 } else { pair.collider1 };
+            let Some(link) = self.robot_link(other) else { continue };
+            if self.foot_body.contains(&self.desc.link_body[link]) {
+                continue;
+            }
+            let pushes = pair.solver_manifolds().iter().any(|m| {
+                m.data.solver_contacts.iter().any(|sc| {
+                    let id = sc.contact_indices()[0] as usize;
+                    m.points.get(id).is_some_and(|p| p.data.impulse > 0.0)
+                })
+            });
+            if pushes {
+                return Some(self.desc.link_names[link].clone());
+            }
+        }
+        None
+    }
+
+    fn robot_link(&self, collider: ColliderHandle) -> Option<usize> {
+        let ud = self.physics.colliders.get(collider)?.user_data;
+        ((ud & TAG_MASK) == TAG_LINK).then_some((ud & !TAG_MASK) as usize)
+    }
+
+    /// Fills the measurement from the state after the last physics step.
+    fn measure(&mut self) {
+        let m = &mut self.measurement;
+        m.time = self.steps as f64 * self.settings.dt;
+        if let Some(mb) = self.physics.multibody_joints.get_multibody(self.robot.multibody) {
+            let v = mb.generalized_velocity();
+            for (j, jd) in self.desc.joints.iter().enumerate() {
+                let Some(link) = mb.link(self.robot.joint_link[j]) else { continue };
+                let coord = if jd.axis == JointAxis::LinX { 0 } else { 3 };
+                let q = f64::from(link.joint.coords()[coord]);
+                let qd = f64::from(v[self.robot.joint_dof[j]]);
+                let g = self.gains[j];
+                let tau = g.stiffness * (self.command[j] - q) - g.damping * qd;
+                m.q[j] = q;
+                m.qdot[j] = qd;
+                m.tau[j] = tau.clamp(-jd.effort, jd.effort);
+            }
+        }
+        let root = &self.physics.bodies[self.robot.bodies[0]];
+        m.base_pose = to_iso(root.position());
+        let w = to_na(root.angvel());
+        // Rapier's linear velocity is the centre of mass's; the base origin moves with
+        // v_com + ω × (origin − com).
+        let r = m.base_pose.translation.vector - to_na(root.center_of_mass());
+        let v = to_na(root.linvel()) + w.cross(&r);
+        m.base_twist = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+
+        let (feet, cop, total) = self.foot_contacts();
+        let m = &mut self.measurement;
+        m.feet = feet;
+        m.cop = cop;
+        m.total_normal_force = total;
+        m.fall = self.fall.clone();
+    }
+
+    /// Ground reaction on the feet from the solver's contact impulses of the last physics
+    /// step: per foot, then the combined centre of pressure and total normal force.
+    fn foot_contacts(&self) -> ([FootContact; 2], Option<Vector3<f64>>, f64) {
+        let dt = f64::from(self.physics.integration_parameters.dt);
+        let mut force = [Vector3::zeros(); 2];
+        let mut normal = [0.0; 2];
+        let mut moment = [Vector3::zeros(); 2]; // Σ normal force × point
+        for pair in self.physics.narrow_phase.contact_pairs_with(self.ground) {
+            let ground_first = pair.collider1 == self.ground;
+            let other = if ground_first { pair.collider2 } else { pair.collider1 };
+            let Some(link) = self.robot_link(other) else { continue };
+            let body = self.desc.link_body[link];
+            let Some(foot) = self.foot_body.iter().position(|&b| b == body) else { continue };
+            for manifold in pair.solver_manifolds() {
+                // The solver pushes collider 1 along −normal, with friction in the tangent
+                // basis it derives from that direction (Rapier's own construction).
+                let dir1 = -manifold.data.normal;
+                let t1 = dir1.orthonormal_vector();
+                let t2 = dir1.cross(t1);
+                for sc in &manifold.data.solver_contacts {
+                    let Some(pt) = manifold.points.get(sc.contact_indices()[0] as usize) else {
+                        continue;
+                    };
+                    let d = &pt.data;
+                    if d.impulse <= 0.0 {
+                        continue;
+                    }
+                    let on1 =
+                        dir1 * d.impulse + t1 * d.tangent_impulse.x + t2 * d.tangent_impulse.y;
+                    let f = to_na(if ground_first { -on1 } else { on1 }) / dt;
+                    let (p1, p2) =
+                        manifold.data.solver_contact_world_points(sc, &self.physics.bodies);
+                    let on_ground = to_na(if ground_first { p1 } else { p2 });
+                    let fn_ = f64::from(d.impulse) / dt;
+                    force[foot] += f;
+                    normal[foot] += fn_;
+                    moment[foot] += on_ground * fn_;
+                }
+            }
+        }
+        let threshold = self.settings.contact_force_threshold;
+        let feet = [0, 1].map(|k| {
+            let in_contact = normal[k] > threshold;
+            FootContact {
+                force: force[k],
+                cop: in_contact.then(|| moment[k] / normal[k]),
+                in_contact,
+            }
+        });
+        let total = normal[0] + normal[1];
+        let cop = (total > threshold).then(|| (moment[0] + moment[1]) / total);
+        (feet, cop, total)
+    }
+}
+
+/// Rapier's integration parameters for the settings (STACK.md, measured on a standing
+/// humanoid): stiff contacts, friction in the bias pass, contact recycling.
+fn integration_parameters(s: &SimSettings) -> IntegrationParameters {
+    let softness =
+        SpringCoefficients::new(s.contact_frequency as f32, s.contact_damping_ratio as f32);
+    IntegrationParameters {
+        dt: s.dt as f32,
+        num_solver_iterations: s.solver_iterations,
+        // Without friction in the bias pass the feet creep ~1.5 mm/s.
+        friction_in_bias_pass: true,
+        // The default (30–60 Hz) softness lets the robot tip over in single support.
+        contact_softness: softness,
+        static_contact_softness: softness,
+        contact_recycling: true,
+        ..IntegrationParameters::default()
+    }
+}
