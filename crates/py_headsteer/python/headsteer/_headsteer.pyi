@@ -1,0 +1,216 @@
+# Hand-kept type stubs of the compiled module headsteer._headsteer (keep in step with src/).
+import os
+from collections.abc import Sequence
+from typing import Literal, TypedDict
+
+import numpy as np
+import numpy.typing as npt
+
+F64 = npt.NDArray[np.float64]
+ArrayIn = npt.NDArray[np.float64] | Sequence[float] | Sequence[Sequence[float]]
+Path = str | os.PathLike[str]
+
+__version__: str
+
+class HeadsteerError(Exception): ...
+class ModelError(HeadsteerError): ...
+class ConfigError(HeadsteerError): ...
+class SolverError(HeadsteerError): ...
+class FilterError(HeadsteerError): ...
+class PreviewError(HeadsteerError): ...
+
+class JointLimits(TypedDict):
+    lower: F64
+    upper: F64
+    velocity: F64
+    effort: F64
+
+class RobotModel:
+    """URDF robot on a floating base, with an optional robot config (TOML)."""
+
+    @staticmethod
+    def builtin() -> RobotModel: ...
+    @staticmethod
+    def from_urdf(path: Path, config: Path | None = None) -> RobotModel: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def frame_names(self) -> list[str]: ...
+    @property
+    def nq(self) -> int: ...
+    @property
+    def nv(self) -> int: ...
+    @property
+    def total_mass(self) -> float: ...
+    @property
+    def joint_limits(self) -> JointLimits: ...
+    @property
+    def has_config(self) -> bool: ...
+    @property
+    def config_frames(self) -> dict[str, str] | None: ...
+    def frame_pose(self, frame: str, q: ArrayIn, base: ArrayIn | None = None) -> F64:
+        """(4, 4) world pose of a frame."""
+    def com(self, q: ArrayIn, base: ArrayIn | None = None) -> F64:
+        """(3,) centre of mass, world (m)."""
+    def frame_jacobian(self, frame: str, q: ArrayIn, base: ArrayIn | None = None) -> F64:
+        """(6, 6 + nq): rows linear then angular velocity (world); columns base lin, base ang, joints."""
+    def com_jacobian(self, q: ArrayIn, base: ArrayIn | None = None) -> F64:
+        """(3, 6 + nq)."""
+    def integrate(self, q: ArrayIn, base: ArrayIn, v: ArrayIn, dt: float) -> tuple[F64, F64]: ...
+    def half_sitting(self) -> tuple[F64, F64]:
+        """(q (nq,), base (4, 4)); ConfigError without a config."""
+
+class MinJerkFilter:
+    """Bank of discrete minimum-jerk filters, one per axis."""
+
+    def __init__(
+        self,
+        duration: float,
+        dt: float = 0.005,
+        axes: int = 6,
+        discretization: Literal["paper", "exact"] = "exact",
+        horizon: Literal["constant", "receding"] = "constant",
+        stop_time: float = 0.25,
+    ) -> None: ...
+    def step(self, target: ArrayIn) -> F64:
+        """(axes,) filtered values after one tick."""
+    def run(self, targets: ArrayIn) -> F64:
+        """(T, axes) in, (T, axes) out; releases the GIL."""
+    def stop(self) -> None: ...
+    def reset(self, position: ArrayIn) -> None: ...
+    @property
+    def is_stopped(self) -> bool: ...
+    @property
+    def state(self) -> F64:
+        """(axes, 3): rows [x, x', x'']."""
+    @property
+    def position(self) -> F64: ...
+    @property
+    def duration(self) -> float: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def axes(self) -> int: ...
+    @property
+    def discretization(self) -> Literal["paper", "exact"]: ...
+    @property
+    def horizon(self) -> Literal["constant", "receding"]: ...
+    @property
+    def stop_time(self) -> float: ...
+    @property
+    def lag(self) -> float: ...
+
+class PreviewGainsDict(TypedDict):
+    gi: float
+    gx: F64
+    gp: F64
+    p: F64
+
+class TrackResult(TypedDict):
+    com: F64
+    zmp: F64
+    time: F64
+
+class WalkResult(TypedDict):
+    time: F64
+    com: F64
+    com_velocity: F64
+    com_acceleration: F64
+    zmp: F64
+    zmp_ref: F64
+    left_foot: F64
+    right_foot: F64
+    support: npt.NDArray[np.int64]
+    step_index: npt.NDArray[np.int64]
+    settled: bool
+    dt: float
+
+class PreviewController:
+    """Kajita's ZMP preview control on the cart-table model."""
+
+    def __init__(
+        self,
+        com_height: float = 0.814,
+        dt: float = 0.005,
+        preview_steps: int = 320,
+        q: float = 1.0,
+        r: float = 1e-6,
+        gravity: float = 9.81,
+    ) -> None: ...
+    @property
+    def gains(self) -> PreviewGainsDict: ...
+    @property
+    def com_height(self) -> float: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def preview_steps(self) -> int: ...
+    @property
+    def q(self) -> float: ...
+    @property
+    def r(self) -> float: ...
+    @property
+    def gravity(self) -> float: ...
+    @property
+    def riccati_residual(self) -> float: ...
+    def track(self, zmp_ref: ArrayIn) -> TrackResult:
+        """(T,) or (T, 2) reference; com and zmp of the same shape; releases the GIL."""
+    def generate_walk(
+        self,
+        steps: Sequence[tuple[Literal["left", "right"], float, float, float]],
+        left: ArrayIn | None = None,
+        right: ArrayIn | None = None,
+        com: ArrayIn | None = None,
+        gait: dict[str, float] | None = None,
+    ) -> WalkResult: ...
+
+class LevelReport(TypedDict):
+    level: Literal["feet", "com", "head", "posture"]
+    residual: float
+    rank: int
+    constrained: bool
+    qp_iterations: int
+
+class WholeBodyIk:
+    """The paper's stack: feet > CoM > head > posture."""
+
+    def __init__(
+        self,
+        model: RobotModel,
+        q: ArrayIn | None = None,
+        base: ArrayIn | None = None,
+        *,
+        dt: float | None = None,
+        method: Literal["null_space", "clarabel"] = "null_space",
+        limit_gain: float | None = None,
+        velocity_scale: float | None = None,
+        feet_gain: float | None = None,
+        com_gain: float | None = None,
+        head_gain: float | None = None,
+        posture_gain: float | None = None,
+        hard_damping: float | None = None,
+        head_damping: float | None = None,
+        posture_damping: float | None = None,
+        waist_weight: float | None = None,
+        arm_weight: float | None = None,
+        torso_posture_weight: float | None = None,
+    ) -> None: ...
+    def set_head_target(self, pose: ArrayIn) -> None: ...
+    @property
+    def head_target(self) -> F64: ...
+    def set_com_xy(self, x: float, y: float) -> None: ...
+    def set_com_height(self, z: float | None) -> None: ...
+    def set_sole_target(self, left: bool, pose: ArrayIn) -> None: ...
+    def set_waist_yaw(self, yaw: float) -> None: ...
+    def set_posture(self, q: ArrayIn) -> None: ...
+    def tick(self, q: ArrayIn, base: ArrayIn, ticks: int = 1) -> tuple[F64, F64]:
+        """New (q, base) after `ticks` ticks; releases the GIL."""
+    def solve(self, q: ArrayIn, base: ArrayIn) -> F64: ...
+    @property
+    def velocity(self) -> F64: ...
+    @property
+    def reports(self) -> list[LevelReport]: ...
+    @property
+    def dt(self) -> float: ...

@@ -1,0 +1,103 @@
+//! The Python exception hierarchy and the mapping of the Rust error enums onto it.
+//!
+//! ```text
+//! HeadsteerError (Exception)
+//!  ├─ ModelError     wbik::ModelError (URDF, frames, joints, vector lengths, non-finite input)
+//!  ├─ ConfigError    robot config (TOML) problems, ModelError::Config, invalid IK settings
+//!  ├─ SolverError    wbik::ik::IkError (QP failure, non-finite solution, invalid task)
+//!  ├─ FilterError    jerk_filter::FilterError
+//!  └─ PreviewError   zmp_preview::PreviewError
+//! ```
+//!
+//! Wrong array types and shapes are refused before Rust sees them, with `TypeError` and
+//! `ValueError` (see `convert`).
+
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+
+create_exception!(
+    headsteer,
+    HeadsteerError,
+    PyException,
+    "Base class of every error raised by headsteer's Rust code."
+);
+create_exception!(
+    headsteer,
+    ModelError,
+    HeadsteerError,
+    "The robot model refused something: unreadable or invalid URDF, unknown frame or joint, \
+     a vector of the wrong length or with NaN/inf entries."
+);
+create_exception!(
+    headsteer,
+    ConfigError,
+    HeadsteerError,
+    "A robot config (TOML) is missing, unreadable or does not fit the URDF, or settings are \
+     invalid (e.g. IK settings)."
+);
+create_exception!(
+    headsteer,
+    SolverError,
+    HeadsteerError,
+    "The whole-body IK could not solve a tick; the configuration was left unchanged."
+);
+create_exception!(
+    headsteer,
+    FilterError,
+    HeadsteerError,
+    "The minimum-jerk filter refused its settings or an input; the filter is unchanged."
+);
+create_exception!(
+    headsteer,
+    PreviewError,
+    HeadsteerError,
+    "ZMP preview control refused its settings, a reference or a footstep."
+);
+
+/// Registers the exception classes on the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("HeadsteerError", py.get_type::<HeadsteerError>())?;
+    m.add("ModelError", py.get_type::<ModelError>())?;
+    m.add("ConfigError", py.get_type::<ConfigError>())?;
+    m.add("SolverError", py.get_type::<SolverError>())?;
+    m.add("FilterError", py.get_type::<FilterError>())?;
+    m.add("PreviewError", py.get_type::<PreviewError>())?;
+    Ok(())
+}
+
+/// A model error; its `Config` variant is a [`ConfigError`].
+pub fn model(e: wbik::ModelError) -> PyErr {
+    match e {
+        wbik::ModelError::Config(_) => ConfigError::new_err(e.to_string()),
+        _ => ModelError::new_err(e.to_string()),
+    }
+}
+
+/// Any error met while reading or checking a robot config.
+pub fn config(e: wbik::ModelError) -> PyErr {
+    ConfigError::new_err(e.to_string())
+}
+
+/// An IK error.
+pub fn ik(e: wbik::ik::IkError) -> PyErr {
+    use wbik::ik::IkError;
+    match e {
+        IkError::Model(m) => model(m),
+        IkError::Settings(_) => ConfigError::new_err(e.to_string()),
+        IkError::Task(_) | IkError::NonFinite(_) | IkError::Solver { .. } => {
+            SolverError::new_err(e.to_string())
+        }
+    }
+}
+
+/// A filter error.
+pub fn filter(e: jerk_filter::FilterError) -> PyErr {
+    FilterError::new_err(e.to_string())
+}
+
+/// A preview-control error.
+pub fn preview(e: zmp_preview::PreviewError) -> PyErr {
+    PreviewError::new_err(e.to_string())
+}

@@ -1,0 +1,281 @@
+//! `WholeBodyIk`: the paper's strict-priority stack, `wbik::ik::PaperStack`.
+
+use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use wbik::Pose;
+use wbik::ik::{IkSettings, Method, PaperStack, StackSettings, TaskKind};
+
+use crate::convert;
+use crate::errors;
+use crate::model::RobotModel;
+
+/// Names of the stack's levels, highest priority first.
+const LEVELS: [&str; 4] = ["feet", "com", "head", "posture"];
+
+/// The paper's whole-body IK: four strict-priority levels, 1. both soles hold their poses,
+/// 2. the CoM's ground projection (and its height once ``set_com_height`` is given),
+/// 3. the head frame's pose, 4. joints towards half-sitting and the waist upright.
+///
+/// Built for ``model`` (which needs a config) at the configuration ``(q, base)`` (default:
+/// half-sitting): the feet are held where they are, the CoM over the midpoint of the soles,
+/// the head where it is. Move the targets with the setters, then call ``tick``.
+///
+/// The IK holds targets, not the configuration: ``tick(q, base)`` takes the configuration
+/// and returns the next one as new arrays (inputs are never modified).
+///
+/// Keywords (unset ones keep the defaults of ``wbik``'s ``IkSettings`` and ``StackSettings``):
+/// ``dt`` control period (s, 0.005); ``method`` ``"null_space"`` (default) or ``"clarabel"``;
+/// ``limit_gain`` fraction of the distance to a joint limit one tick may close;
+/// ``velocity_scale`` fraction of the URDF velocity limits used; gains (1/s) ``feet_gain``,
+/// ``com_gain``, ``head_gain``, ``posture_gain``; dampings ``hard_damping`` (feet and CoM
+/// levels), ``head_damping``, ``posture_damping``; weights ``waist_weight`` (waist orientation
+/// against one joint in the posture level), ``arm_weight`` (velocity weight of the arm joints),
+/// ``torso_posture_weight`` (posture weight of the torso joints).
+///
+/// Raises ``ConfigError`` without a config or for invalid settings.
+#[pyclass(module = "headsteer")]
+pub struct WholeBodyIk {
+    stack: PaperStack,
+    nq: usize,
+}
+
+impl WholeBodyIk {
+    fn config_in(
+        &self,
+        q: &Bound<'_, PyAny>,
+        base: &Bound<'_, PyAny>,
+    ) -> PyResult<(Vec<f64>, Pose)> {
+        Ok((convert::vector(q, "q", self.nq)?, convert::pose(base, "base")?))
+    }
+}
+
+#[pymethods]
+impl WholeBodyIk {
+    #[new]
+    #[pyo3(signature = (
+        model, q = None, base = None, *, dt = None, method = "null_space", limit_gain = None,
+        velocity_scale = None, feet_gain = None, com_gain = None, head_gain = None,
+        posture_gain = None, hard_damping = None, head_damping = None, posture_damping = None,
+        waist_weight = None, arm_weight = None, torso_posture_weight = None
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn py_new(
+        model: PyRef<'_, RobotModel>,
+        q: Option<&Bound<'_, PyAny>>,
+        base: Option<&Bound<'_, PyAny>>,
+        dt: Option<f64>,
+        method: &str,
+        limit_gain: Option<f64>,
+        velocity_scale: Option<f64>,
+        feet_gain: Option<f64>,
+        com_gain: Option<f64>,
+        head_gain: Option<f64>,
+        posture_gain: Option<f64>,
+        hard_damping: Option<f64>,
+        head_damping: Option<f64>,
+        posture_damping: Option<f64>,
+        waist_weight: Option<f64>,
+        arm_weight: Option<f64>,
+        torso_posture_weight: Option<f64>,
+    ) -> PyResult<WholeBodyIk> {
+        let robot = model.robot("WholeBodyIk")?;
+        let method = match method {
+            "null_space" => Method::NullSpace,
+            "clarabel" => Method::Clarabel,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "method must be \"null_space\" or \"clarabel\", got {other:?}"
+                )));
+            }
+        };
+        let nq = robot.model.nq();
+        let (q, base) = match q {
+            Some(q) if !q.is_none() => (convert::vector(q, "q", nq)?, convert::base(base)?),
+            _ => {
+                let (b, q) = robot.config.half_sitting(&robot.model).map_err(errors::model)?;
+                let b = match base {
+                    Some(o) if !o.is_none() => convert::pose(o, "base")?,
+                    _ => b,
+                };
+                (q, b)
+            }
+        };
+        // Unset keywords keep wbik's defaults (IkSettings, StackSettings).
+        let mut settings = IkSettings::default().method(method);
+        let mut gains = StackSettings::default();
+        for (value, field) in [
+            (dt, &mut settings.dt),
+            (limit_gain, &mut settings.limit_gain),
+            (velocity_scale, &mut settings.velocity_scale),
+        ] {
+            if let Some(v) = value {
+                *field = v;
+            }
+        }
+        for (name, value, field) in [
+            ("feet_gain", feet_gain, &mut gains.feet_gain),
+            ("com_gain", com_gain, &mut gains.com_gain),
+            ("head_gain", head_gain, &mut gains.head_gain),
+            ("posture_gain", posture_gain, &mut gains.posture_gain),
+            ("hard_damping", hard_damping, &mut gains.hard_damping),
+            ("head_damping", head_damping, &mut gains.head_damping),
+            ("posture_damping", posture_damping, &mut gains.posture_damping),
+            ("waist_weight", waist_weight, &mut gains.waist_weight),
+            ("arm_weight", arm_weight, &mut gains.arm_weight),
+            ("torso_posture_weight", torso_posture_weight, &mut gains.torso_posture_weight),
+        ] {
+            if let Some(v) = value {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(errors::ConfigError::new_err(format!(
+                        "{name} must be finite and >= 0, got {v}"
+                    )));
+                }
+                *field = v;
+            }
+        }
+        let stack = PaperStack::new(&robot, &base, &q, settings, &gains).map_err(|e| match e {
+            // At construction a refused task comes from the settings.
+            wbik::ik::IkError::Task(_) => errors::ConfigError::new_err(e.to_string()),
+            e => errors::ik(e),
+        })?;
+        Ok(WholeBodyIk { stack, nq })
+    }
+
+    /// Sets the head frame's target pose (4×4, world; m).
+    fn set_head_target(&mut self, pose: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.stack.set_head_target(convert::pose(pose, "pose")?);
+        Ok(())
+    }
+
+    /// The head frame's target pose, a new 4×4 array (world; m).
+    #[getter]
+    fn head_target<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        match &self.stack.ik.task(self.stack.head).kind {
+            TaskKind::FramePose { target, .. } => Ok(convert::pose_array(py, target)),
+            _ => Err(errors::SolverError::new_err("the head task is not a pose task")),
+        }
+    }
+
+    /// Sets the CoM's ground-projection target (world x, y; m).
+    fn set_com_xy(&mut self, x: f64, y: f64) -> PyResult<()> {
+        self.stack.set_com_xy(convert::finite(x, "x")?, convert::finite(y, "y")?);
+        Ok(())
+    }
+
+    /// Activates the CoM height task with target ``z`` (m, world), e.g. to lower the body;
+    /// ``None`` releases it.
+    #[pyo3(signature = (z))]
+    fn set_com_height(&mut self, z: Option<f64>) -> PyResult<()> {
+        let z = z.map(|z| convert::finite(z, "z")).transpose()?;
+        self.stack.set_com_height(z);
+        Ok(())
+    }
+
+    /// Sets a sole's target pose (4×4, world; m): the left sole if ``left`` is true, else the
+    /// right one.
+    fn set_sole_target(&mut self, left: bool, pose: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.stack.set_sole_target(left, convert::pose(pose, "pose")?);
+        Ok(())
+    }
+
+    /// Sets the waist's target yaw (rad, about world z); the waist is kept upright.
+    fn set_waist_yaw(&mut self, yaw: f64) -> PyResult<()> {
+        self.stack.set_waist_yaw(convert::finite(yaw, "yaw")?);
+        Ok(())
+    }
+
+    /// Sets the posture reference, shape ``(nq,)`` (rad or m, ``q`` order).
+    fn set_posture(&mut self, q: &Bound<'_, PyAny>) -> PyResult<()> {
+        let q = convert::vector(q, "q", self.nq)?;
+        if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+            return Err(PyValueError::new_err(format!("q[{i}] is not finite")));
+        }
+        self.stack.set_posture(&q);
+        Ok(())
+    }
+
+    /// Runs ``ticks`` IK ticks (each solves the hierarchy at the current configuration and
+    /// integrates over ``dt``) from ``(q, base)`` with the current targets, and returns the new
+    /// ``(q, base)`` as new arrays. Releases the GIL. On error (``SolverError``,
+    /// ``ModelError``) nothing is returned and the inputs are untouched.
+    #[pyo3(signature = (q, base, ticks = 1))]
+    fn tick<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        base: &Bound<'py, PyAny>,
+        ticks: usize,
+    ) -> PyResult<convert::Configuration<'py>> {
+        let (mut q, mut base) = self.config_in(q, base)?;
+        let stack = &mut self.stack;
+        let (q, base) = py
+            .detach(move || {
+                for _ in 0..ticks {
+                    stack.ik.tick(&mut base, &mut q)?;
+                }
+                Ok((q, base))
+            })
+            .map_err(errors::ik)?;
+        Ok((convert::array1(py, &q), convert::pose_array(py, &base)))
+    }
+
+    /// Solves the hierarchy at ``(q, base)`` without integrating and returns the generalised
+    /// velocity, a new ``(6 + nq,)`` array (base linear m/s, base angular rad/s, world axes;
+    /// joints).
+    fn solve<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        base: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (q, base) = self.config_in(q, base)?;
+        self.stack.ik.solve(&base, &q).map_err(errors::ik)?;
+        Ok(convert::array1(py, self.stack.ik.velocity()))
+    }
+
+    /// Generalised velocity of the last tick or solve, a new ``(6 + nq,)`` array.
+    #[getter]
+    fn velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::array1(py, self.stack.ik.velocity())
+    }
+
+    /// What each level did in the last tick, highest priority first: a list of dicts with
+    /// ``level`` (``"feet"``, ``"com"``, ``"head"``, ``"posture"``), ``residual`` (weighted
+    /// task residual, task-velocity units), ``rank`` (directions the level used),
+    /// ``constrained`` (joint bounds were active) and ``qp_iterations``.
+    #[getter]
+    fn reports<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.stack
+            .ik
+            .reports()
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let d = PyDict::new(py);
+                d.set_item("level", LEVELS.get(i).copied().unwrap_or("extra"))?;
+                d.set_item("residual", r.residual)?;
+                d.set_item("rank", r.rank)?;
+                d.set_item("constrained", r.constrained)?;
+                d.set_item("qp_iterations", r.qp_iterations)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
+    /// Control period dt (s): each tick integrates the velocity over dt.
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.stack.ik.settings().dt
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "WholeBodyIk(nq={}, dt={}, levels={:?})",
+            self.nq,
+            self.stack.ik.settings().dt,
+            LEVELS
+        )
+    }
+}

@@ -1,0 +1,28 @@
+//! `headsteer._headsteer`, the Python extension module of headsteer (re-exported by the
+//! `headsteer` package, see `python/headsteer/`).
+//!
+//! A thin layer: every number comes from the Rust crates (`wbik`, `jerk_filter`,
+//! `zmp_preview`); this crate converts numpy arrays, maps the Rust error enums onto a Python
+//! exception hierarchy and releases the GIL around the long calls.
+
+mod convert;
+mod errors;
+mod filter;
+mod ik;
+mod model;
+mod preview;
+
+use pyo3::prelude::*;
+
+/// headsteer's Rust core: robot model and kinematics, minimum-jerk filter, ZMP preview
+/// control, whole-body IK. Units SI (m, kg, s, rad); world z up, x forward.
+#[pymodule]
+fn _headsteer(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::register(m)?;
+    m.add_class::<model::RobotModel>()?;
+    m.add_class::<filter::MinJerkFilter>()?;
+    m.add_class::<preview::PreviewController>()?;
+    m.add_class::<ik::WholeBodyIk>()?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
