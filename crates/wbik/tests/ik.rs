@@ -189,11 +189,10 @@ fn null_space_and_clarabel_paths_agree() {
     );
     assert!(constrained > 100, "the comparison covered active bounds");
     assert!(exact_ticks > ticks * 3 / 4, "the reference certified most ticks");
-    // Measured 1.5e-5 (relative to the largest velocity): both answers are verified KKT
-    // points; the residue is the conditioning of the weighted posture level (arm weights 100,
-    // damping 1e-3), ~1e9, times rounding. The unweighted brute-force test checks exactness
-    // to 1e-8 (`ik_reference.rs`).
-    assert!(worst_exact < 5e-5, "paths differ by {worst_exact} where the reference is exact");
+    // Measured 9e-8 (relative to the largest velocity): both answers are verified KKT points;
+    // the residue is the conditioning of the weighted posture level (arm weights 100, damping
+    // 1e-3) times rounding. The brute-force test checks exactness to 1e-8 (`ik_reference.rs`).
+    assert!(worst_exact < 5e-7, "paths differ by {worst_exact} where the reference is exact");
     assert!(worst_any < 1e-3, "paths differ by {worst_any}");
 }
 

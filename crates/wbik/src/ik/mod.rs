@@ -191,13 +191,15 @@ struct Level {
 struct Workspace {
     n: usize,
     m_max: usize,
+    /// The level's weighted rows, one per buffer column (row `i` of A is `a.col(i, n)`).
     a: Buf,
     b: Vec<f64>,
     z: Buf,
     v: Vec<f64>,
     cand: Vec<f64>,
-    mm: Buf,
-    xt: Buf,
+    /// `M = A Z` by rows: row `i` of M (length d) is `mt.col(i, d)`; i.e. `Mᵀ`, column-major,
+    /// which is also the matrix the rank-revealing QR factors.
+    mt: Buf,
     g: Buf,
     r: Vec<f64>,
     w: Vec<f64>,
@@ -226,13 +228,12 @@ impl Workspace {
         Workspace {
             n,
             m_max: m,
-            a: Buf::new(m, n),
+            a: Buf::new(n, m),
             b: vec![0.0; m],
             z: Buf::new(n, n),
             v: vec![0.0; n],
             cand: vec![0.0; n],
-            mm: Buf::new(m, n),
-            xt: Buf::new(n, m),
+            mt: Buf::new(n, m),
             g: Buf::new(sq, sq),
             r: vec![0.0; m],
             w: vec![0.0; sq],
@@ -569,10 +570,17 @@ impl WholeBodyIk {
         let mut row = 0;
         for &ti in &self.levels[k].tasks {
             let t = &self.tasks[ti];
+            if t.weights.iter().all(|w| *w == 0.0) {
+                continue; // switched off: no Jacobian to evaluate
+            }
             let mut put = |r: usize, coeff: &dyn Fn(usize) -> f64, error: f64| {
+                // A zero weight switches a row off: it is not emitted at all.
+                if t.weights[r] == 0.0 {
+                    return;
+                }
                 let sw = t.weights[r].sqrt();
-                for (c, sc) in scale.iter().enumerate().take(n) {
-                    a.set(row, c, sw * coeff(c) * sc);
+                for (c, (dst, sc)) in a.col_mut(row, n).iter_mut().zip(scale).enumerate() {
+                    *dst = sw * coeff(c) * sc;
                 }
                 b[row] = if correction {
                     sw * dead_beat * error
@@ -670,59 +678,69 @@ impl WholeBodyIk {
             rep.residual = residual(ws, m);
             return Ok(rep);
         }
-        // r = b − A v;  M = A Z  (m × d)
+        // r = b − A v;  M = A Z  (m × d), stored by rows.
         for i in 0..m {
-            let mut acc = ws.b[i];
-            for c in 0..n {
-                acc -= ws.a.at(i, c) * ws.v[c];
-            }
-            ws.r[i] = acc;
+            ws.r[i] = ws.b[i] - dot(ws.a.col(i, n), &ws.v);
         }
-        for c in 0..d {
-            let zc = ws.z.col(s + c, n);
-            for i in 0..m {
-                let mut acc = 0.0;
-                for (j, zj) in zc.iter().enumerate() {
-                    acc += ws.a.at(i, j) * zj;
+        for i in 0..m {
+            if s == 0 {
+                // The top level's free space is everything: Z = I.
+                let (src, dst) = (i * ws.a.ld, i * ws.mt.ld);
+                let row: &[f64] = &ws.a.data[src..src + n];
+                ws.mt.data[dst..dst + n].copy_from_slice(row);
+            } else {
+                for c in 0..d {
+                    let v = dot(ws.a.col(i, n), ws.z.col(s + c, n));
+                    ws.mt.set(c, i, v);
                 }
-                ws.mm.set(i, c, acc);
             }
         }
         // Damped least squares in the reduced space, through the smaller normal matrix.
         let ok = if m <= d {
             for i in 0..m {
                 for j in 0..=i {
-                    let mut acc = if i == j { mu2 } else { 0.0 };
-                    for c in 0..d {
-                        acc += ws.mm.at(i, c) * ws.mm.at(j, c);
-                    }
-                    ws.g.set(i, j, acc);
+                    let v = dot(ws.mt.col(i, d), ws.mt.col(j, d)) + if i == j { mu2 } else { 0.0 };
+                    ws.g.set(i, j, v);
                 }
             }
             let ok = cholesky(&mut ws.g, m);
             if ok {
                 ws.w[..m].copy_from_slice(&ws.r[..m]);
                 cholesky_solve(&ws.g, m, &mut ws.w[..m]);
-                for c in 0..d {
-                    ws.y[c] = (0..m).map(|i| ws.mm.at(i, c) * ws.w[i]).sum();
+                ws.y[..d].fill(0.0);
+                for i in 0..m {
+                    let wi = ws.w[i];
+                    for (y, mi) in ws.y[..d].iter_mut().zip(ws.mt.col(i, d)) {
+                        *y += wi * mi;
+                    }
                 }
             }
             ok
         } else {
-            for i in 0..d {
-                for j in 0..=i {
-                    let mut acc = if i == j { mu2 } else { 0.0 };
-                    for rr in 0..m {
-                        acc += ws.mm.at(rr, i) * ws.mm.at(rr, j);
+            for a in 0..d {
+                for b in 0..=a {
+                    ws.g.set(a, b, if a == b { mu2 } else { 0.0 });
+                }
+            }
+            ws.y[..d].fill(0.0);
+            for i in 0..m {
+                let ri = ws.r[i];
+                let row = ws.mt.col(i, d);
+                for a in 0..d {
+                    let ra = row[a];
+                    if ra == 0.0 {
+                        continue;
                     }
-                    ws.g.set(i, j, acc);
+                    ws.y[a] += ri * ra;
+                    // Lower triangle, row a: G[a, b] for b ≤ a lives at column b, row a.
+                    for (b, rb) in row.iter().enumerate().take(a + 1) {
+                        let idx = b * ws.g.ld + a;
+                        ws.g.data[idx] += ra * rb;
+                    }
                 }
             }
             let ok = cholesky(&mut ws.g, d);
             if ok {
-                for c in 0..d {
-                    ws.y[c] = (0..m).map(|i| ws.mm.at(i, c) * ws.r[i]).sum();
-                }
                 cholesky_solve(&ws.g, d, &mut ws.y[..d]);
             }
             ok
@@ -750,20 +768,15 @@ impl WholeBodyIk {
         rep.residual = residual(ws, m);
         if !last {
             // Peel the level's row space off the free space: Z ← (Z Q)[:, rank..].
-            for c in 0..d {
-                for i in 0..m {
-                    ws.xt.set(c, i, ws.mm.at(i, c));
-                }
-            }
             let rank = householder_rank(
-                &mut ws.xt,
+                &mut ws.mt,
                 d,
                 m,
                 &mut ws.tau,
                 &mut ws.norms,
                 self.settings.rank_tolerance,
             );
-            apply_reflectors_right(&mut ws.z, n, s, &ws.xt, d, rank, &ws.tau, &mut ws.tmp);
+            apply_reflectors_right(&mut ws.z, n, s, &ws.mt, d, rank, &ws.tau, &mut ws.tmp);
             *z_start += rank;
             rep.rank = rank;
         }
@@ -796,11 +809,11 @@ impl WholeBodyIk {
                 for j in 0..d {
                     let mut acc = if i == j { mu2 } else { 0.0 };
                     for rr in 0..m {
-                        acc += ws.mm.at(rr, i) * ws.mm.at(rr, j);
+                        acc += ws.mt.at(i, rr) * ws.mt.at(j, rr);
                     }
                     p.p[j * d + i] = 2.0 * acc;
                 }
-                p.q[i] = -2.0 * (0..m).map(|rr| ws.mm.at(rr, i) * ws.r[rr]).sum::<f64>();
+                p.q[i] = -2.0 * (0..m).map(|rr| ws.mt.at(i, rr) * ws.r[rr]).sum::<f64>();
             }
             for i in 6..n {
                 if !ws.active[i] {
@@ -857,11 +870,11 @@ impl WholeBodyIk {
             for j in 0..n {
                 let mut acc = if i == j { mu2 } else { 0.0 };
                 for rr in 0..m {
-                    acc += ws.a.at(rr, i) * ws.a.at(rr, j);
+                    acc += ws.a.at(i, rr) * ws.a.at(j, rr);
                 }
                 p.p[j * n + i] = 2.0 * acc;
             }
-            let atb: f64 = (0..m).map(|rr| ws.a.at(rr, i) * ws.b[rr]).sum();
+            let atb: f64 = (0..m).map(|rr| ws.a.at(i, rr) * ws.b[rr]).sum();
             p.q[i] = -2.0 * (atb + mu2 * ws.v[i]);
         }
         p.eq.extend_from_slice(&ws.fixed_a);
@@ -886,7 +899,7 @@ impl WholeBodyIk {
         }
         std::mem::swap(&mut ws.v, &mut ws.cand);
         for rr in 0..m {
-            let row: Vec<f64> = (0..n).map(|c| ws.a.at(rr, c)).collect();
+            let row: Vec<f64> = ws.a.col(rr, n).to_vec();
             let val = dot(&row, &ws.v);
             ws.fixed_a.extend_from_slice(&row);
             ws.fixed_c.push(val);
@@ -920,7 +933,7 @@ fn add_zy(ws: &mut Workspace, s: usize, d: usize) {
 fn residual(ws: &Workspace, m: usize) -> f64 {
     (0..m)
         .map(|i| {
-            let av: f64 = (0..ws.n).map(|c| ws.a.at(i, c) * ws.v[c]).sum();
+            let av = dot(ws.a.col(i, ws.n), &ws.v);
             (av - ws.b[i]).powi(2)
         })
         .sum::<f64>()

@@ -120,6 +120,8 @@ pub(crate) struct QpCache {
     pub exact: bool,
     /// Clarabel solves so far.
     pub solves: u64,
+    /// QPs solved by the active-set iteration alone (no Clarabel).
+    pub warm_hits: u64,
 }
 
 impl std::fmt::Debug for QpCache {
@@ -245,7 +247,15 @@ impl QpCache {
         self.w.clear();
         self.w.resize(n, 0.0);
         self.exact = true;
+        // First the exact active-set iteration from the empty set (rows are added most
+        // violated first): with a handful of bounds active it ends in a few steps on a
+        // verified KKT point, and Clarabel is not needed.
+        self.active.clear();
+        self.active.extend(0..kept_eq);
         let its = if m == 0 {
+            0
+        } else if self.polish(n, kept_eq) {
+            self.warm_hits += 1;
             0
         } else {
             // Equality rows need iterative refinement: without it the KKT regularisation
@@ -321,9 +331,15 @@ impl QpCache {
         solver.solve();
         self.solves += 1;
         let sol = &solver.solution;
-        if !matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        // A stalled solve (insufficient progress, iteration cap) still ends near the optimum:
+        // its active set goes to the polish, and only a failed polish makes it an error.
+        let converged = matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved);
+        let stalled =
+            matches!(sol.status, SolverStatus::InsufficientProgress | SolverStatus::MaxIterations);
+        if !(converged || stalled) || sol.x.iter().any(|v| !v.is_finite()) {
             return Err(QpFailure::Status(format!("{:?}", sol.status)));
         }
+        let status = sol.status;
         x[..n].copy_from_slice(&sol.x);
         let its = sol.iterations;
         // Active-set polish on the KKT system.
@@ -392,6 +408,9 @@ impl QpCache {
                     break;
                 }
             }
+        }
+        if !converged && !self.exact {
+            return Err(QpFailure::Status(format!("{status:?}")));
         }
         Ok(its)
     }
