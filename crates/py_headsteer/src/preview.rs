@@ -2,14 +2,14 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector2;
 use numpy::PyArray1;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use zmp_preview::{
-    CartTable, ComState, Feet, Foot, FootPose, Footstep, GaitSettings, Pattern, PreviewError,
-    PreviewGains, PreviewSettings, SupportPhase,
+    ComState, Feet, Foot, FootPose, Footstep, GaitSettings, Pattern, PreviewError, PreviewGains,
+    PreviewSettings, SupportPhase,
 };
 
 use crate::convert;
@@ -33,33 +33,6 @@ pub struct PreviewController {
 ///
 /// Glue over `CartTable::step` and the gains, here until `zmp_preview` offers the tracking of
 /// an arbitrary reference itself.
-fn track_axis(
-    gains: &PreviewGains,
-    model: &CartTable,
-    refs: &[f64],
-    com: &mut [f64],
-    zmp: &mut [f64],
-) {
-    let origin = refs[0];
-    let last = refs.len() - 1;
-    let mut x = Vector3::zeros();
-    let mut error_sum = 0.0;
-    for k in 0..refs.len() {
-        let p = model.zmp(&x);
-        com[k] = origin + x[0];
-        zmp[k] = origin + p;
-        error_sum += p - (refs[k] - origin);
-        let mut preview = 0.0;
-        for (j, g) in gains.gp.iter().enumerate() {
-            preview += g * (refs[(k + 1 + j).min(last)] - origin);
-        }
-        let u = -gains.gi * error_sum
-            - (gains.gx[0] * x[0] + gains.gx[1] * x[1] + gains.gx[2] * x[2])
-            - preview;
-        x = model.step(&x, u);
-    }
-}
-
 fn foot_name(f: &str) -> PyResult<Foot> {
     match f {
         "left" => Ok(Foot::Left),
@@ -247,15 +220,20 @@ impl PreviewController {
         }
         let gains = self.gains.clone();
         let t = axes[0].len();
-        let (com, zmp) = py.detach(move || {
-            let model = gains.settings().cart_table();
-            let mut com = vec![vec![0.0; t]; axes.len()];
-            let mut zmp = vec![vec![0.0; t]; axes.len()];
-            for (i, refs) in axes.iter().enumerate() {
-                track_axis(&gains, &model, refs, &mut com[i], &mut zmp[i]);
-            }
-            (com, zmp)
-        });
+        let (com, zmp) = py
+            .detach(move || -> Result<_, PreviewError> {
+                let refs: Vec<Vector2<f64>> = (0..t)
+                    .map(|k| Vector2::new(axes[0][k], axes.get(1).map_or(0.0, |y| y[k])))
+                    .collect();
+                let start = ComState::at_rest(refs.first().copied().unwrap_or_else(Vector2::zeros));
+                let samples = zmp_preview::track(&gains, start, &refs)?;
+                let pick =
+                    |f: &dyn Fn(&zmp_preview::TrackSample) -> Vector2<f64>| -> Vec<Vec<f64>> {
+                        (0..axes.len()).map(|i| samples.iter().map(|s| f(s)[i]).collect()).collect()
+                    };
+                Ok((pick(&|s| s.com.position), pick(&|s| s.zmp)))
+            })
+            .map_err(errors::preview)?;
         let d = PyDict::new(py);
         let out = |v: &Vec<Vec<f64>>| -> Bound<'py, PyAny> {
             if one_d {

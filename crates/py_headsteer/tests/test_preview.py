@@ -64,8 +64,12 @@ def test_settings_are_reported():
 
 def numpy_track(ref, gains, dt=0.005, zc=0.814, g=9.81):
     a, b, c = cart_table(dt, zc, g)
-    origin, x, esum = ref[0], np.zeros(3), 0.0
+    origin, x = ref[0], np.zeros(3)
     rel = np.r_[ref, np.full(len(gains["gp"]), ref[-1])] - origin
+    # The integral starts as if the robot had stood still, at rest, knowing the reference:
+    # u(-1) = 0 with x(-1) = x(0) = 0 gives S0 = -(sum_j Gp(j) p_ref(j - 1)) / Gi.
+    n = len(gains["gp"])
+    esum = -(gains["gp"] @ rel[0:n]) / gains["gi"]
     com, zmp = np.empty(len(ref)), np.empty(len(ref))
     for k in range(len(ref)):
         p = c @ x

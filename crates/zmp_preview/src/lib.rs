@@ -70,5 +70,6 @@ pub use footsteps::{
 pub use gains::{MAX_PREVIEW_STEPS, PreviewGains, PreviewSettings};
 pub use polygon::{ConvexPolygon, MAX_VERTICES, support_polygon};
 pub use walker::{
-    ComState, Pattern, PatternSample, PreviewWalker, SETTLE_TIMEOUT, generate, generate_with_gains,
+    ComState, Pattern, PatternSample, PreviewWalker, SETTLE_TIMEOUT, TrackSample, generate,
+    generate_with_gains, track,
 };

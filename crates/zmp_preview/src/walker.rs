@@ -280,6 +280,50 @@ pub fn generate_with_gains(
 
 /// Controller state shared by the streaming and batch generators, so both do the same
 /// arithmetic in the same order.
+/// One sample of [`track`]: the CoM state and the cart-table ZMP at `time`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackSample {
+    /// Time of the sample (s), `k·dt`.
+    pub time: f64,
+    /// CoM state (m, m/s, m/s²).
+    pub com: ComState,
+    /// ZMP of the cart-table model (m).
+    pub zmp: Vector2<f64>,
+}
+
+/// Preview control of an arbitrary ZMP reference (one sample per `dt`, world frame) from the
+/// CoM state `initial`: the same law, start (the integral's `S₀`, as if the robot had stood
+/// still knowing the reference) and arithmetic as [`PreviewWalker`]. Past its end the
+/// reference holds its last value. Returns one sample per reference sample.
+pub fn track(
+    gains: &PreviewGains,
+    initial: ComState,
+    zmp_ref: &[Vector2<f64>],
+) -> Result<Vec<TrackSample>, PreviewError> {
+    let Some(last) = zmp_ref.last() else {
+        return Err(PreviewError::NonFinite { what: "empty ZMP reference" });
+    };
+    if zmp_ref.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
+        return Err(PreviewError::NonFinite { what: "ZMP reference" });
+    }
+    let mut core = Core::new(gains, initial)?;
+    let origin = core.origin;
+    let n = gains.gp.len();
+    let rel = |k: usize| zmp_ref.get(k).unwrap_or(last) - origin;
+    core.start(gains, (0..n).map(rel));
+    let mut out = Vec::with_capacity(zmp_ref.len());
+    for k in 0..zmp_ref.len() {
+        let zmp_rel = core.zmp_rel();
+        out.push(TrackSample { time: k as f64 * core.dt, com: core.com(), zmp: origin + zmp_rel });
+        let mut preview = Vector2::zeros();
+        for (j, g) in gains.gp.iter().enumerate() {
+            preview += rel(k + j + 1) * *g;
+        }
+        core.advance(gains, zmp_rel, rel(k), preview);
+    }
+    Ok(out)
+}
+
 #[derive(Debug, Clone)]
 struct Core {
     a: Matrix3<f64>,
@@ -380,6 +424,19 @@ impl Core {
             phase: current.phase,
             step_index: current.step_index,
         };
+        self.advance(gains, zmp_rel, current_rel, preview);
+        sample
+    }
+
+    /// Applies `u(k) = −Gi Σe − Gx x − Σ Gp p_ref` for one period, the ZMP error of sample k
+    /// being `zmp_rel − current_rel`.
+    fn advance(
+        &mut self,
+        gains: &PreviewGains,
+        zmp_rel: Vector2<f64>,
+        current_rel: Vector2<f64>,
+        preview: Vector2<f64>,
+    ) {
         self.error_sum += zmp_rel - current_rel;
         for axis in 0..2 {
             let x = &self.x[axis];
@@ -389,7 +446,6 @@ impl Core {
             self.x[axis] = self.a * x + self.b * u;
         }
         self.k += 1;
-        sample
     }
 
     /// The last emitted sample had all `steps` done, was at or after the plan's `end` and had

@@ -689,3 +689,34 @@ proptest! {
         }
     }
 }
+
+/// `track` on the reference a walker followed reproduces the walker's CoM and ZMP exactly
+/// (same law, start and arithmetic); and a bad reference is refused.
+#[test]
+fn track_reproduces_the_walker_on_its_own_reference() {
+    use nalgebra::Vector2;
+    use zmp_preview::{
+        ComState, Feet, Foot, Footstep, GaitSettings, PreviewGains, PreviewSettings, generate,
+        track,
+    };
+    let settings = PreviewSettings::default();
+    let gains = PreviewGains::compute(&settings).unwrap();
+    let feet = Feet::side_by_side(Vector2::zeros(), 0.0, 0.19);
+    let steps = [
+        Footstep::new(Foot::Right, 0.15, -0.095, 0.0),
+        Footstep::new(Foot::Left, 0.30, 0.095, 0.0),
+        Footstep::new(Foot::Right, 0.30, -0.095, 0.0),
+    ];
+    let com = ComState::at_rest(Vector2::new(0.01, 0.0));
+    let pattern = generate(&settings, &GaitSettings::default(), com, feet, &steps).unwrap();
+    let reference: Vec<Vector2<f64>> = pattern.samples.iter().map(|s| s.zmp_ref).collect();
+    let tracked = track(&gains, com, &reference).unwrap();
+    assert_eq!(tracked.len(), pattern.samples.len());
+    for (t, s) in tracked.iter().zip(&pattern.samples) {
+        assert_eq!(t.com, s.com, "at {} s", s.time);
+        assert_eq!(t.zmp, s.zmp);
+        assert_eq!(t.time, s.time);
+    }
+    assert!(track(&gains, com, &[]).is_err());
+    assert!(track(&gains, com, &[Vector2::new(f64::NAN, 0.0)]).is_err());
+}
