@@ -11,12 +11,16 @@ mod command;
 mod config;
 mod controller;
 mod error;
+pub mod log;
+pub mod plot;
+pub mod replay;
 pub mod scenario;
 
 pub use command::{AXES, Command};
 pub use config::{Config, ControllerSettings};
 pub use controller::{Controller, State};
 pub use error::ControllerError;
+pub use log::{LogError, LogSettings, Logger, RunInfo, SimSample};
 pub use scenario::{Recorder, Scenario, Summary};
 
 pub use jerk_filter;
@@ -41,6 +45,33 @@ pub fn run_kinematic(
             progress(i as f64 / n as f64);
         }
     }
+    progress(1.0);
+    Ok((rec.summary().clone(), ctl))
+}
+
+/// Runs a scenario in the kinematic world like [`run_kinematic`], recording it into the MCAP
+/// file `log` (see [`log`]); the file is complete when this returns `Ok`.
+pub fn run_kinematic_logged(
+    config: Config,
+    scenario: &Scenario,
+    log: &std::path::Path,
+    settings: LogSettings,
+    mut progress: impl FnMut(f64),
+) -> Result<(Summary, Controller), LogError> {
+    let mut ctl = Controller::new(config)?;
+    let commands = scenario.commands(ctl.config().controller.dt);
+    let mut rec = Recorder::new(&ctl, &scenario.name, "kinematic");
+    let run = RunInfo::new(&scenario.name, &scenario.description, "kinematic");
+    let mut logger = Logger::create(log, &ctl, &run, settings)?;
+    let n = commands.len().max(1);
+    for (i, c) in commands.iter().enumerate() {
+        rec.visit(ctl.tick(c));
+        logger.log_tick(c, &ctl, None)?;
+        if i % 200 == 0 {
+            progress(i as f64 / n as f64);
+        }
+    }
+    logger.finish()?;
     progress(1.0);
     Ok((rec.summary().clone(), ctl))
 }

@@ -1,18 +1,25 @@
 //! `headsteer`: the demo and the command line.
 //!
-//! - `headsteer` (no arguments): the demo: the paper's three scenarios, a summary table.
-//! - `headsteer run --scenario NAME [--world kinematic] [--model URDF --config TOML] [--json]`
+//! - `headsteer` (no arguments) or `headsteer demo [--out DIR]`: the demo: the paper's three
+//!   scenarios, a summary table; their MCAP logs and figures go to `out/` (or DIR).
+//! - `headsteer run --scenario NAME [--world kinematic] [--model URDF --config TOML] [--json]
+//!   [--log FILE.mcap]`
+//! - `headsteer replay FILE.mcap`: re-runs a logged run and checks every state bit for bit.
+//! - `headsteer plot FILE.mcap --out DIR`: the paper's figures of a logged run, PNG and SVG.
 //! - `headsteer scenarios`: the built-in scenarios.
 //! - `headsteer model [--model URDF --config TOML]`: the robot's summary.
 //!
 //! Errors print one line on stderr and exit with status 1.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use headsteer::{Config, ControllerError, Scenario, Summary, run_kinematic};
+use headsteer::{
+    Config, ControllerError, LogSettings, Scenario, Summary, plot, replay, run_kinematic,
+    run_kinematic_logged,
+};
 use indicatif::{ProgressBar, ProgressStyle};
 
 #[derive(Parser)]
@@ -53,6 +60,30 @@ enum Cmd {
         /// Print one JSON object with the run's measurements on stdout.
         #[arg(long)]
         json: bool,
+        /// Record the run into this MCAP file (opens in Foxglove; `headsteer replay` checks it).
+        #[arg(long, value_name = "FILE.mcap")]
+        log: Option<PathBuf>,
+    },
+    /// The demo (also the default): the three scenarios, their logs and figures.
+    Demo {
+        /// Output folder for the logs and figures.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
+    /// Re-run a logged run from its inputs and stored config; check every state bit for bit.
+    Replay {
+        /// The MCAP log.
+        #[arg(value_name = "FILE.mcap")]
+        file: PathBuf,
+    },
+    /// Draw the paper's figures of a logged run (PNG and SVG).
+    Plot {
+        /// The MCAP log.
+        #[arg(value_name = "FILE.mcap")]
+        file: PathBuf,
+        /// Output folder.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
     },
     /// List the built-in scenarios.
     Scenarios,
@@ -99,9 +130,15 @@ fn progress_bar(label: &str) -> ProgressBar {
     bar
 }
 
-fn run_one(config: Config, scenario: &Scenario) -> Result<Summary, ControllerError> {
+type CliResult<T> = Result<T, Box<dyn std::error::Error>>;
+
+fn run_one(config: Config, scenario: &Scenario, log: Option<&Path>) -> CliResult<Summary> {
     let bar = progress_bar(&scenario.name);
-    let (summary, _) = run_kinematic(config, scenario, |f| bar.set_position((f * 1000.0) as u64))?;
+    let set = |f: f64| bar.set_position((f * 1000.0) as u64);
+    let (summary, _) = match log {
+        None => run_kinematic(config, scenario, set)?,
+        Some(path) => run_kinematic_logged(config, scenario, path, LogSettings::default(), set)?,
+    };
     bar.finish_and_clear();
     Ok(summary)
 }
@@ -135,19 +172,39 @@ fn table(rows: &[Summary]) {
     }
 }
 
-fn demo() -> Result<(), ControllerError> {
+fn demo(out: &Path) -> CliResult<()> {
     println!(
         "headsteer demo: the three scenarios of Sreenivasa et al. (IROS 2009), kinematic world\n"
     );
     let mut rows = Vec::new();
+    let mut logs = Vec::new();
     for name in Scenario::names() {
         let scenario = Scenario::builtin(name)?;
-        rows.push(run_one(Config::builtin()?, &scenario)?);
+        let log = out.join(format!("{name}.mcap"));
+        rows.push(run_one(Config::builtin()?, &scenario, Some(&log))?);
+        logs.push((name, log));
     }
     table(&rows);
     println!(
         "\npass marks: turn 360° ± 10° in ≤ 11 steps; walk ≥ 1.5 m and turn 180° ± 20°; CoM drop ≥ 0.12 m"
     );
+    let figures = out.join("figures");
+    let mut drawn = 0;
+    for (name, log) in &logs {
+        match plot::plot_file(log, figures.join(name)) {
+            Ok(files) => drawn += files.len(),
+            // Figures need a system font; the logs are written either way.
+            Err(e) => {
+                eprintln!("headsteer: figures skipped: {e}");
+                break;
+            }
+        }
+    }
+    let files: Vec<String> = logs.iter().map(|(_, l)| l.display().to_string()).collect();
+    println!("\nlogs (open in Foxglove; check with `headsteer replay FILE`): {}", files.join(", "));
+    if drawn > 0 {
+        println!("figures ({drawn} files, PNG and SVG): {}/<scenario>/", figures.display());
+    }
     Ok(())
 }
 
@@ -174,8 +231,19 @@ fn model_summary(config: &Config) -> Result<(), ControllerError> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
-        None => demo(),
+    let result: CliResult<()> = match cli.command {
+        None => demo(Path::new("out")),
+        Some(Cmd::Demo { out }) => demo(&out),
+        Some(Cmd::Replay { file }) => {
+            replay::replay_file(&file).map(|r| println!("{r}")).map_err(Into::into)
+        }
+        Some(Cmd::Plot { file, out }) => plot::plot_file(&file, &out)
+            .map(|files| {
+                for f in files {
+                    println!("{}", f.display());
+                }
+            })
+            .map_err(Into::into),
         Some(Cmd::Scenarios) => {
             for name in Scenario::names() {
                 match Scenario::builtin(name) {
@@ -185,11 +253,13 @@ fn main() -> ExitCode {
             }
             Ok(())
         }
-        Some(Cmd::Model { robot }) => load_config(&robot).and_then(|c| model_summary(&c)),
-        Some(Cmd::Run { scenario, world: World::Kinematic, robot, json }) => load_config(&robot)
-            .and_then(|config| {
+        Some(Cmd::Model { robot }) => {
+            load_config(&robot).and_then(|c| model_summary(&c)).map_err(Into::into)
+        }
+        Some(Cmd::Run { scenario, world: World::Kinematic, robot, json, log }) => {
+            load_config(&robot).map_err(Into::into).and_then(|config| {
                 let scenario = load_scenario(&scenario)?;
-                let summary = run_one(config, &scenario)?;
+                let summary = run_one(config, &scenario, log.as_deref())?;
                 if json {
                     let text = serde_json::to_string(&summary)
                         .map_err(|e| ControllerError::Scenario(e.to_string()))?;
@@ -198,7 +268,8 @@ fn main() -> ExitCode {
                     table(&[summary]);
                 }
                 Ok(())
-            }),
+            })
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,488 @@
+//! The messages of a run log, as serde structs (JSON on the wire).
+//!
+//! Floats of the project's own channels are written as `f64` with serde_json's shortest
+//! round-trip formatting, so a parsed value is bit-identical to the logged one; the visual
+//! channels (`/tf`, `/scene`) use `f32`, which is plenty for a viewer and halves their size.
+
+use serde::{Deserialize, Serialize};
+use stepper::Phase;
+use zmp_preview::{Foot, FootPose, Footstep, SupportPhase};
+
+use crate::command::Command;
+use crate::controller::State;
+
+/// A time stamp: seconds and nanoseconds (Foxglove's `time`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Time {
+    /// Whole seconds.
+    pub sec: u32,
+    /// Nanoseconds, 0 to 999 999 999.
+    pub nsec: u32,
+}
+
+impl Time {
+    /// From nanoseconds.
+    pub fn from_nanos(ns: u64) -> Time {
+        Time { sec: (ns / 1_000_000_000) as u32, nsec: (ns % 1_000_000_000) as u32 }
+    }
+
+    /// In nanoseconds.
+    pub fn nanos(&self) -> u64 {
+        u64::from(self.sec) * 1_000_000_000 + u64::from(self.nsec)
+    }
+}
+
+/// Log time of a simulated time (s): nanoseconds, rounded.
+pub fn nanos(time_s: f64) -> u64 {
+    if time_s.is_finite() && time_s > 0.0 { (time_s * 1e9).round() as u64 } else { 0 }
+}
+
+/// A 3D vector or point (m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Vector3 {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+}
+
+impl From<&nalgebra::Vector3<f64>> for Vector3 {
+    fn from(v: &nalgebra::Vector3<f64>) -> Self {
+        Vector3 { x: v.x, y: v.y, z: v.z }
+    }
+}
+
+/// A ground point (m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Vector2 {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+}
+
+impl From<&nalgebra::Vector2<f64>> for Vector2 {
+    fn from(v: &nalgebra::Vector2<f64>) -> Self {
+        Vector2 { x: v.x, y: v.y }
+    }
+}
+
+/// A unit quaternion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Quaternion {
+    /// x (i).
+    pub x: f64,
+    /// y (j).
+    pub y: f64,
+    /// z (k).
+    pub z: f64,
+    /// w (real part).
+    pub w: f64,
+}
+
+/// A pose (Foxglove's `Pose`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    /// Position (m).
+    pub position: Vector3,
+    /// Orientation.
+    pub orientation: Quaternion,
+}
+
+impl From<&wbik::Pose> for Pose {
+    fn from(p: &wbik::Pose) -> Self {
+        let q = p.rotation.quaternion();
+        Pose {
+            position: Vector3::from(&p.translation.vector),
+            orientation: Quaternion { x: q.i, y: q.j, z: q.k, w: q.w },
+        }
+    }
+}
+
+impl Pose {
+    /// Yaw about world z of the pose's x axis (rad).
+    pub fn yaw(&self) -> f64 {
+        let Quaternion { x, y, z, w } = self.orientation;
+        // x axis of the rotation matrix: (1 − 2(y² + z²), 2(xy + wz), 2(xz − wy)).
+        let (ax, ay) = (1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + w * z));
+        ay.atan2(ax)
+    }
+}
+
+/// `/input/raw` and `/input/filtered`: `headsteer.Input`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InputMsg {
+    /// Simulated time.
+    pub timestamp: Time,
+    /// Control tick (1 is the first command).
+    pub tick: u64,
+    /// x, y, z, roll, pitch, yaw; `None` (JSON null) where the given value was not finite.
+    pub axes: [Option<f64>; 6],
+    /// Button flags.
+    pub buttons: u32,
+}
+
+impl InputMsg {
+    /// The message of a command.
+    pub fn new(tick: u64, time_s: f64, axes: &[f64; 6], buttons: u32) -> InputMsg {
+        InputMsg {
+            timestamp: Time::from_nanos(nanos(time_s)),
+            tick,
+            axes: axes.map(|a| a.is_finite().then_some(a)),
+            buttons,
+        }
+    }
+
+    /// The command back (null axes become NaN, which the controller refuses like any
+    /// non-finite value).
+    pub fn command(&self) -> Command {
+        Command { axes: self.axes.map(|a| a.unwrap_or(f64::NAN)), buttons: self.buttons }
+    }
+}
+
+/// A sole pose on the ground.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FootMsg {
+    /// Sole centre (m).
+    pub position: Vector3,
+    /// Yaw (rad).
+    pub yaw: f64,
+}
+
+impl From<&FootPose> for FootMsg {
+    fn from(f: &FootPose) -> Self {
+        FootMsg { position: Vector3::from(&f.position), yaw: f.yaw }
+    }
+}
+
+/// Both soles.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FeetMsg {
+    /// Left sole.
+    pub left: FootMsg,
+    /// Right sole.
+    pub right: FootMsg,
+}
+
+/// `/controller/state`: `headsteer.ControllerState`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ControllerStateMsg {
+    /// Simulated time.
+    pub timestamp: Time,
+    /// Control tick (0 is the initial state).
+    pub tick: u64,
+    /// Simulated time (s), as the controller counts it.
+    pub time: f64,
+    /// `steering`, `stopping`, `straightening`, `stepping` or `recovering`.
+    pub phase: String,
+    /// `double`, `left` or `right`.
+    pub support: String,
+    /// Steps executed so far.
+    pub steps: u64,
+    /// Centre of mass (m).
+    pub com: Vector3,
+    /// ZMP (m).
+    pub zmp: Vector2,
+    /// Base (waist) pose.
+    pub base: Pose,
+    /// Head pose.
+    pub head: Pose,
+    /// Head target pose.
+    pub head_target: Pose,
+    /// Sole poses.
+    pub feet: FeetMsg,
+    /// Support polygon vertices (m).
+    pub support_polygon: Vec<Vector2>,
+    /// Joint positions (rad), model order.
+    pub q: Vec<f64>,
+    /// Whether this tick's command was refused.
+    pub refused: bool,
+    /// Commands refused so far.
+    pub refused_total: u64,
+    /// Failed ticks so far.
+    pub failures: u64,
+}
+
+/// The log name of a phase.
+pub fn phase_name(p: Phase) -> &'static str {
+    match p {
+        Phase::Steering => "steering",
+        Phase::Stopping => "stopping",
+        Phase::Straightening => "straightening",
+        Phase::Stepping => "stepping",
+        Phase::Recovering => "recovering",
+    }
+}
+
+fn foot_name(f: Foot) -> &'static str {
+    match f {
+        Foot::Left => "left",
+        Foot::Right => "right",
+    }
+}
+
+impl ControllerStateMsg {
+    /// The message of a state.
+    pub fn new(tick: u64, s: &State) -> ControllerStateMsg {
+        ControllerStateMsg {
+            timestamp: Time::from_nanos(nanos(s.time)),
+            tick,
+            time: s.time,
+            phase: phase_name(s.phase).to_string(),
+            support: match s.support {
+                SupportPhase::DoubleSupport => "double",
+                SupportPhase::SingleSupport { support } => foot_name(support),
+            }
+            .to_string(),
+            steps: s.steps as u64,
+            com: Vector3::from(&s.com),
+            zmp: Vector2::from(&s.zmp),
+            base: Pose::from(&s.base),
+            head: Pose::from(&s.head),
+            head_target: Pose::from(&s.head_target),
+            feet: FeetMsg {
+                left: FootMsg::from(&s.feet.left),
+                right: FootMsg::from(&s.feet.right),
+            },
+            support_polygon: s.support_polygon.vertices().iter().map(Vector2::from).collect(),
+            q: s.q.clone(),
+            refused: s.refused,
+            refused_total: s.refused_total,
+            failures: s.failures,
+        }
+    }
+}
+
+/// One footstep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FootstepMsg {
+    /// `left` or `right`: the swing foot.
+    pub foot: FootName,
+    /// Landing sole centre (m).
+    pub position: Vector3,
+    /// Landing yaw (rad).
+    pub yaw: f64,
+}
+
+/// A foot, as the log names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FootName {
+    /// The left foot.
+    Left,
+    /// The right foot.
+    Right,
+}
+
+impl From<Foot> for FootName {
+    fn from(f: Foot) -> Self {
+        match f {
+            Foot::Left => FootName::Left,
+            Foot::Right => FootName::Right,
+        }
+    }
+}
+
+impl From<&Footstep> for FootstepMsg {
+    fn from(f: &Footstep) -> Self {
+        FootstepMsg { foot: f.foot.into(), position: Vector3::from(&f.position), yaw: f.yaw }
+    }
+}
+
+/// `/controller/footsteps`: `headsteer.Footsteps` (written at the start and on every change).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FootstepsMsg {
+    /// Simulated time.
+    pub timestamp: Time,
+    /// Control tick.
+    pub tick: u64,
+    /// Every footstep planned so far.
+    pub planned: Vec<FootstepMsg>,
+    /// How many of them have touched down.
+    pub executed: u64,
+}
+
+/// Foxglove log levels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Level {
+    /// Informational.
+    Info = 2,
+    /// Something the user should know (a refused command).
+    Warning = 3,
+    /// A failed tick.
+    Error = 4,
+}
+
+/// `/log`: `foxglove.Log`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LogMsg {
+    /// Simulated time.
+    pub timestamp: Time,
+    /// Level (2 info, 3 warning, 4 error).
+    pub level: u8,
+    /// The text.
+    pub message: String,
+    /// Who says it (`controller`).
+    pub name: String,
+    /// Source file (empty).
+    pub file: String,
+    /// Source line (0).
+    pub line: u32,
+}
+
+/// `/robot_description`: `std_msgs/String`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StringMsg {
+    /// The URDF text.
+    pub data: String,
+}
+
+/// Contact of one sole, as measured.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactMsg {
+    /// Which foot.
+    pub foot: FootName,
+    /// Total contact force on the sole (N, world frame).
+    pub force: Vector3,
+    /// Centre of pressure (m); `None` without contact.
+    pub cop: Option<Vector2>,
+}
+
+/// `/sim/measured`: `headsteer.SimMeasured`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimMeasuredMsg {
+    /// Simulated time.
+    pub timestamp: Time,
+    /// Control tick.
+    pub tick: u64,
+    /// Measured joint positions (rad), model order.
+    pub q: Vec<f64>,
+    /// Measured base pose.
+    pub base: Pose,
+    /// Left, then right.
+    pub feet: [ContactMsg; 2],
+    /// Combined centre of pressure (m).
+    pub cop: Option<Vector2>,
+    /// Whether the robot has fallen.
+    pub fell: bool,
+}
+
+// Visual channels: write-only, borrowed, f32.
+
+/// Foxglove `Vector3`/`Point3` in f32.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub(crate) struct V3 {
+    pub x: f32,
+    pub y: f32,
+    pub z: f32,
+}
+
+impl V3 {
+    pub fn new(x: f64, y: f64, z: f64) -> V3 {
+        V3 { x: x as f32, y: y as f32, z: z as f32 }
+    }
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub(crate) struct Q4 {
+    pub x: f32,
+    pub y: f32,
+    pub z: f32,
+    pub w: f32,
+}
+
+impl Q4 {
+    pub const IDENTITY: Q4 = Q4 { x: 0.0, y: 0.0, z: 0.0, w: 1.0 };
+
+    pub fn of(r: &nalgebra::UnitQuaternion<f64>) -> Q4 {
+        let q = r.quaternion();
+        Q4 { x: q.i as f32, y: q.j as f32, z: q.k as f32, w: q.w as f32 }
+    }
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub(crate) struct FxPose {
+    pub position: V3,
+    pub orientation: Q4,
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub(crate) struct Color {
+    pub r: f32,
+    pub g: f32,
+    pub b: f32,
+    pub a: f32,
+}
+
+impl Color {
+    pub const fn rgba(r: f32, g: f32, b: f32, a: f32) -> Color {
+        Color { r, g, b, a }
+    }
+}
+
+#[derive(Debug, Serialize)]
+pub(crate) struct FrameTransform<'a> {
+    pub timestamp: Time,
+    pub parent_frame_id: &'a str,
+    pub child_frame_id: &'a str,
+    pub translation: V3,
+    pub rotation: Q4,
+}
+
+#[derive(Debug, Serialize)]
+pub(crate) struct FrameTransforms<'a> {
+    pub transforms: &'a [FrameTransform<'a>],
+}
+
+#[derive(Debug, Serialize)]
+pub(crate) struct Sphere {
+    pub pose: FxPose,
+    pub size: V3,
+    pub color: Color,
+}
+
+#[derive(Debug, Serialize)]
+pub(crate) struct Line<'a> {
+    #[serde(rename = "type")]
+    pub kind: u8,
+    pub pose: FxPose,
+    pub thickness: f32,
+    pub scale_invariant: bool,
+    pub points: &'a [V3],
+    pub color: Color,
+    pub colors: [Color; 0],
+    pub indices: &'a [u32],
+}
+
+#[derive(Debug, Serialize)]
+pub(crate) struct Duration {
+    pub sec: i32,
+    pub nsec: u32,
+}
+
+#[derive(Debug, Serialize)]
+pub(crate) struct Entity<'a> {
+    pub timestamp: Time,
+    pub frame_id: &'a str,
+    pub id: &'a str,
+    pub lifetime: Duration,
+    pub frame_locked: bool,
+    pub metadata: [(); 0],
+    pub arrows: [(); 0],
+    pub cubes: [(); 0],
+    pub spheres: &'a [Sphere],
+    pub cylinders: [(); 0],
+    pub lines: &'a [Line<'a>],
+    pub triangles: [(); 0],
+    pub texts: [(); 0],
+    pub models: [(); 0],
+}
+
+#[derive(Debug, Serialize)]
+pub(crate) struct SceneUpdate<'a> {
+    pub deletions: [(); 0],
+    pub entities: &'a [Entity<'a>],
+}

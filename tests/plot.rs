@@ -1,0 +1,153 @@
+//! The paper's figures: every figure is written as a PNG that decodes and an SVG that parses,
+//! with the labels and the data of the run.
+
+use std::path::{Path, PathBuf};
+use std::process::Command as Process;
+
+use headsteer::log::LogFile;
+use headsteer::plot::{FIGURES, PlotError, plot_file};
+use headsteer::{Config, LogSettings, Scenario, run_kinematic_logged};
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("headsteer-plot-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Yaw left, then push forward: steps, a turn and a walk in 7 s.
+const SCRIPT: &str = "# yaw then walk\n0, 0,0,0, 0,0,0\n0.2, 0,0,0, 0,0,1\n3, 0,0,0, 0,0,1\n3.5, 1,0,-0.3, 0,0,0\n7, 1,0,-0.3, 0,0,0\n";
+
+fn recorded(name: &str) -> PathBuf {
+    let path = dir(name).join("run.mcap");
+    let scenario = Scenario::parse("yaw-walk", SCRIPT).unwrap();
+    run_kinematic_logged(
+        Config::builtin().unwrap(),
+        &scenario,
+        &path,
+        LogSettings::default(),
+        |_| {},
+    )
+    .unwrap();
+    path
+}
+
+fn check_png(path: &Path) {
+    let bytes = std::fs::read(path).unwrap();
+    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"), "{} is not a PNG", path.display());
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!((info.width, info.height), (1200, 800), "{}", path.display());
+    let px = info.color_type.samples();
+    let pixels: Vec<&[u8]> = buf[..info.buffer_size()].chunks(px).collect();
+    let ink = pixels.iter().filter(|p| p[..3] != [255, 255, 255]).count();
+    let share = ink as f64 / pixels.len() as f64;
+    assert!(share > 0.01 && share < 0.6, "{}: {share} of the pixels are ink", path.display());
+    let mut colours: Vec<[u8; 3]> = pixels.iter().map(|p| [p[0], p[1], p[2]]).collect();
+    colours.sort();
+    colours.dedup();
+    assert!(colours.len() > 20, "{}: only {} colours", path.display(), colours.len());
+}
+
+/// Parses the SVG as XML; returns its texts and the point count of its longest polyline.
+fn check_svg(path: &Path) -> (Vec<String>, usize) {
+    use quick_xml::events::Event;
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut reader = quick_xml::Reader::from_str(&text);
+    let (mut texts, mut longest, mut root) = (Vec::new(), 0, None);
+    loop {
+        match reader.read_event() {
+            Ok(Event::Eof) => break,
+            Ok(Event::Start(e)) | Ok(Event::Empty(e)) => {
+                let name = String::from_utf8_lossy(e.name().as_ref()).to_string();
+                let attr = |key: &str| {
+                    e.try_get_attribute(key)
+                        .unwrap()
+                        .map(|a| String::from_utf8_lossy(&a.value).to_string())
+                };
+                if root.is_none() {
+                    root = Some((name.clone(), attr("width"), attr("height")));
+                }
+                if name == "polyline" {
+                    let n = attr("points").unwrap_or_default().split_whitespace().count();
+                    longest = longest.max(n);
+                }
+            }
+            Ok(Event::Text(t)) => texts.push(String::from_utf8_lossy(&t).trim().to_string()),
+            Ok(_) => {}
+            Err(e) => panic!("{} is not XML: {e}", path.display()),
+        }
+    }
+    let root = root.expect("an element");
+    assert_eq!(root.0, "svg");
+    assert_eq!((root.1.as_deref(), root.2.as_deref()), (Some("1200"), Some("800")));
+    (texts, longest)
+}
+
+#[test]
+fn every_figure_is_a_valid_png_and_svg_with_labels_and_data() {
+    let log_path = recorded("all");
+    let out = dir("all").join("figures");
+    let files = plot_file(&log_path, &out).unwrap();
+    assert_eq!(files.len(), 2 * FIGURES.len());
+    let log = LogFile::read(&log_path).unwrap();
+    for (stem, title, _) in FIGURES {
+        let png = out.join(format!("{stem}.png"));
+        let svg = out.join(format!("{stem}.svg"));
+        assert!(files.contains(&png) && files.contains(&svg));
+        check_png(&png);
+        let (texts, longest) = check_svg(&svg);
+        let all = texts.join("|");
+        assert!(all.contains(title), "{stem}: no title in {all}");
+        let (x, y, legend) = match stem {
+            "fig3a_yaw_filter" => ("time (s)", "yaw command", "minimum-jerk filter output"),
+            "fig3bc_top_view" => ("x (m)", "y (m)", "safe circle (r = 0.07 m)"),
+            "fig4b_yaw_angles" => ("time (s)", "yaw, world frame (deg)", "chest"),
+            "fig5b_paths" => ("x (m)", "y (m)", "CoM ground projection"),
+            _ => ("time (s)", "CoM height (m)", "CoM height"),
+        };
+        for needle in [x, y, legend] {
+            assert!(all.contains(needle), "{stem}: no '{needle}' in {all}");
+        }
+        // The time series are drawn from the samples (thinned to one point per pixel): a
+        // curve of hundreds of points, never more than the ticks.
+        if stem == "fig6b_com_height" || stem == "fig3a_yaw_filter" {
+            assert!(longest >= 300 && longest <= log.states.len(), "{stem}: {longest} points");
+        }
+    }
+}
+
+#[test]
+fn the_cli_plots_into_a_folder() {
+    let log = recorded("cli");
+    let out = dir("cli").join("figs");
+    let o = Process::new(env!("CARGO_BIN_EXE_headsteer"))
+        .args(["plot", log.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let listed = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(listed.lines().count(), 10);
+    for line in listed.lines() {
+        assert!(Path::new(line).is_file(), "{line}");
+    }
+}
+
+#[test]
+fn a_missing_font_or_a_bad_log_is_a_one_line_error() {
+    let log = recorded("errors");
+    let out = dir("errors").join("figs");
+    let o = Process::new(env!("CARGO_BIN_EXE_headsteer"))
+        .args(["plot", log.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .env("HEADSTEER_FONT", "/no/such/font.ttf")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("HEADSTEER_FONT"), "{err}");
+    let bad = dir("errors").join("bad.mcap");
+    std::fs::write(&bad, b"not a log").unwrap();
+    assert!(matches!(plot_file(&bad, &out), Err(PlotError::Log(_))));
+}

@@ -1,0 +1,291 @@
+//! Replay: a recorded run replays bit for bit; a tampered log is caught at the tampered tick;
+//! bad files give one line and a non-zero exit, never a panic.
+
+use std::borrow::Cow;
+use std::path::{Path, PathBuf};
+use std::process::{Command as Process, Output};
+use std::sync::Arc;
+
+use headsteer::log::{LogError, topics};
+use headsteer::replay::{ReplayError, replay_file};
+use headsteer::{Config, LogSettings, Scenario, run_kinematic_logged};
+use serde_json::{Value, json};
+
+fn headsteer(args: &[&str]) -> Output {
+    Process::new(env!("CARGO_BIN_EXE_headsteer")).args(args).output().unwrap()
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("headsteer-replay-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Yaw left for 5 s: the robot stops its head, straightens and steps.
+const SCRIPT: &str = "# yaw left\n0, 0,0,0, 0,0,0\n0.2, 0,0,0, 0,0,1\n5, 0,0,0, 0,0,1\n";
+
+fn recorded(name: &str) -> (PathBuf, Vec<u8>) {
+    let path = dir(name).join("run.mcap");
+    let scenario = Scenario::parse("short-turn", SCRIPT).unwrap();
+    let (summary, _) = run_kinematic_logged(
+        Config::builtin().unwrap(),
+        &scenario,
+        &path,
+        LogSettings::default(),
+        |_| {},
+    )
+    .unwrap();
+    assert!(summary.steps >= 1, "the script should make the robot step");
+    let bytes = std::fs::read(&path).unwrap();
+    (path, bytes)
+}
+
+/// Rewrites a log with the mcap writer: `edit` may change a message's channel (schema) and
+/// data, or drop it (`None`); `metadata` copies the run metadata.
+fn rewrite(
+    bytes: &[u8],
+    metadata: bool,
+    mut edit: impl FnMut(usize, mcap::Message<'static>) -> Option<mcap::Message<'static>>,
+) -> Vec<u8> {
+    let mut out = mcap::Writer::new(std::io::Cursor::new(Vec::new())).unwrap();
+    if metadata {
+        let summary = mcap::Summary::read(bytes).unwrap().unwrap();
+        for index in &summary.metadata_indexes {
+            out.write_metadata(&mcap::read::metadata(bytes, index).unwrap()).unwrap();
+        }
+    }
+    let mut counts = std::collections::BTreeMap::<String, usize>::new();
+    for m in mcap::MessageStream::new(bytes).unwrap() {
+        let m = m.unwrap();
+        let n = counts.entry(m.channel.topic.clone()).or_default();
+        let index = *n;
+        *n += 1;
+        if let Some(m) = edit(index, m) {
+            out.write(&m).unwrap();
+        }
+    }
+    out.finish().unwrap();
+    out.into_inner().into_inner()
+}
+
+fn with_json(m: mcap::Message<'static>, f: impl FnOnce(&mut Value)) -> mcap::Message<'static> {
+    let mut v: Value = serde_json::from_slice(&m.data).unwrap();
+    f(&mut v);
+    mcap::Message { data: Cow::Owned(serde_json::to_vec(&v).unwrap()), ..m }
+}
+
+fn write(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).unwrap();
+    p
+}
+
+/// The CLI fails with one line naming `needle`, exit status 1 (not a panic's 101).
+fn cli_fails(path: &Path, needle: &str) -> String {
+    let out = headsteer(&["replay", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    assert!(err.contains(needle), "'{err}' should mention '{needle}'");
+    err
+}
+
+#[test]
+fn a_recorded_run_replays_identically() {
+    let (path, _) = recorded("ok");
+    let report = replay_file(&path).unwrap();
+    assert_eq!(report.ticks, 1000);
+    assert_eq!(report.scenario, "short-turn");
+    assert!(report.steps >= 1);
+    let out = headsteer(&["replay", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.trim().lines().count(), 1);
+    assert!(text.starts_with("replay OK: short-turn"), "{text}");
+}
+
+#[test]
+fn the_cli_records_with_log_and_replays() {
+    let d = dir("cli");
+    let script = write(&d, "turn.csv", SCRIPT.as_bytes());
+    let log = d.join("sub/turn.mcap");
+    let out = headsteer(&[
+        "run",
+        "--scenario",
+        script.to_str().unwrap(),
+        "--log",
+        log.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["scenario"], "turn");
+    let out = headsteer(&["replay", log.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn a_tampered_joint_angle_is_caught_at_its_tick() {
+    let (_, bytes) = recorded("tamper-q");
+    let tampered = rewrite(&bytes, true, |i, m| {
+        if m.channel.topic == topics::CONTROLLER_STATE && i == 150 {
+            Some(with_json(m, |v| {
+                let q = v["q"][3].as_f64().unwrap();
+                v["q"][3] = json!(f64::from_bits(q.to_bits() + 1));
+            }))
+        } else {
+            Some(m)
+        }
+    });
+    // Without the edit, the rewritten file still replays (the rewrite itself is faithful).
+    let d = dir("tamper-q");
+    let faithful = rewrite(&bytes, true, |_, m| Some(m));
+    assert!(replay_file(write(&d, "same.mcap", &faithful)).is_ok());
+    let path = write(&d, "tampered.mcap", &tampered);
+    match replay_file(&path) {
+        Err(ReplayError::Differs { tick, topic, field, .. }) => {
+            assert_eq!(tick, 150);
+            assert_eq!(topic, topics::CONTROLLER_STATE);
+            assert_eq!(field, "q[3] (RLEG_JOINT3)");
+        }
+        other => panic!("expected a difference at tick 150, got {other:?}"),
+    }
+    let err = cli_fails(&path, "tick 150");
+    assert!(err.contains("q[3]"), "{err}");
+}
+
+#[test]
+fn a_tampered_input_is_caught_at_its_tick() {
+    let (_, bytes) = recorded("tamper-input");
+    let tampered = rewrite(&bytes, true, |i, m| {
+        if m.channel.topic == topics::INPUT_RAW && i == 399 {
+            Some(with_json(m, |v| v["axes"][5] = json!(0.9)))
+        } else {
+            Some(m)
+        }
+    });
+    match replay_file(write(&dir("tamper-input"), "t.mcap", &tampered)) {
+        Err(ReplayError::Differs { tick, .. }) => assert_eq!(tick, 400),
+        other => panic!("expected a difference at tick 400, got {other:?}"),
+    }
+}
+
+#[test]
+fn truncated_files_are_one_line_errors() {
+    let (_, bytes) = recorded("truncated");
+    let d = dir("truncated");
+    for cut in [bytes.len() - 1, bytes.len() / 2, 100, 8, 3] {
+        let path = write(&d, &format!("cut{cut}.mcap"), &bytes[..cut]);
+        let e = replay_file(&path).unwrap_err();
+        assert!(
+            matches!(e, ReplayError::Log(LogError::Truncated(_) | LogError::NotMcap)),
+            "cut at {cut}: {e}"
+        );
+        cli_fails(&path, if cut < 8 { "not an MCAP file" } else { "truncated" });
+    }
+}
+
+#[test]
+fn files_that_are_not_mcap_are_one_line_errors() {
+    let d = dir("not-mcap");
+    let text = write(&d, "text.mcap", b"t, x, y, z\n0, 0, 0, 0\n");
+    assert_eq!(replay_file(&text).unwrap_err(), ReplayError::Log(LogError::NotMcap));
+    cli_fails(&text, "not an MCAP file");
+    let empty = write(&d, "empty.mcap", b"");
+    cli_fails(&empty, "not an MCAP file");
+    cli_fails(&d.join("no-such-file.mcap"), "no-such-file.mcap");
+}
+
+#[test]
+fn a_missing_channel_is_a_one_line_error() {
+    let (_, bytes) = recorded("missing");
+    let d = dir("missing");
+    let no_raw = rewrite(&bytes, true, |_, m| (m.channel.topic != topics::INPUT_RAW).then_some(m));
+    let path = write(&d, "no-raw.mcap", &no_raw);
+    assert_eq!(
+        replay_file(&path).unwrap_err(),
+        ReplayError::Log(LogError::MissingChannel(topics::INPUT_RAW.into()))
+    );
+    cli_fails(&path, "no channel /input/raw");
+    let no_meta = rewrite(&bytes, false, |_, m| Some(m));
+    cli_fails(&write(&d, "no-meta.mcap", &no_meta), "headsteer.run");
+}
+
+#[test]
+fn a_wrong_schema_is_a_one_line_error() {
+    let (_, bytes) = recorded("schema");
+    let d = dir("schema");
+    // The channel declares another schema.
+    let renamed = rewrite(&bytes, true, |_, m| {
+        if m.channel.topic != topics::CONTROLLER_STATE {
+            return Some(m);
+        }
+        let mut ch = (*m.channel).clone();
+        let mut schema = (**ch.schema.as_ref().unwrap()).clone();
+        schema.name = "foxglove.Log".into();
+        ch.schema = Some(Arc::new(schema));
+        Some(mcap::Message { channel: Arc::new(ch), ..m })
+    });
+    let path = write(&d, "renamed.mcap", &renamed);
+    assert!(matches!(replay_file(&path), Err(ReplayError::Log(LogError::Schema { .. }))));
+    cli_fails(&path, "foxglove.Log");
+    // The schema name is right but a message does not follow it.
+    let garbled = rewrite(&bytes, true, |i, m| {
+        if m.channel.topic == topics::CONTROLLER_STATE && i == 7 {
+            Some(with_json(m, |v| *v = json!({ "tick": 7, "q": "not a list" })))
+        } else {
+            Some(m)
+        }
+    });
+    let path = write(&d, "garbled.mcap", &garbled);
+    match replay_file(&path) {
+        Err(ReplayError::Log(LogError::Message { topic, index, .. })) => {
+            assert_eq!((topic.as_str(), index), (topics::CONTROLLER_STATE, 7));
+        }
+        other => panic!("expected a schema error, got {other:?}"),
+    }
+    cli_fails(&path, "message 7 on /controller/state");
+}
+
+#[test]
+fn damaged_bytes_never_panic() {
+    let (_, bytes) = recorded("flips");
+    let d = dir("flips");
+    // Flip one byte at 160 places spread over the file (chunks, metadata, summary, footer):
+    // every outcome is a value, not a panic or an abort (CRCs catch most; a flip in the
+    // metadata may still replay, or differ).
+    let (mut ok, mut failed) = (0, 0);
+    for k in 1..=160 {
+        let mut b = bytes.clone();
+        let at = k * (b.len() - 1) / 161;
+        b[at] ^= 0x5a;
+        let path = write(&d, "flip.mcap", &b);
+        match replay_file(&path) {
+            Ok(_) => ok += 1,
+            Err(e) => {
+                failed += 1;
+                assert!(!e.to_string().contains('\n'), "one line: {e}");
+            }
+        }
+    }
+    assert!(failed > ok, "{failed} flips caught, {ok} replayed");
+}
+
+#[test]
+fn a_rapier_log_is_refused_clearly() {
+    let mut ctl = headsteer::Controller::new(Config::builtin().unwrap()).unwrap();
+    let run = headsteer::RunInfo::new("sim", "", "rapier");
+    let mut logger = headsteer::Logger::new(
+        std::io::Cursor::new(Vec::new()),
+        &ctl,
+        &run,
+        LogSettings::default(),
+    )
+    .unwrap();
+    ctl.tick(&headsteer::Command::ZERO);
+    logger.log_tick(&headsteer::Command::ZERO, &ctl, None).unwrap();
+    let bytes = logger.finish().unwrap().into_inner();
+    let path = write(&dir("rapier"), "r.mcap", &bytes);
+    assert_eq!(replay_file(&path).unwrap_err(), ReplayError::Unsupported("rapier".into()));
+    cli_fails(&path, "rapier");
+}
