@@ -55,6 +55,13 @@ create_exception!(
     "ZMP preview control refused its settings, a reference or a footstep."
 );
 
+create_exception!(
+    headsteer,
+    ScenarioError,
+    HeadsteerError,
+    "An unknown scenario, or a script that is not rows of `t, x, y, z, roll, pitch, yaw`."
+);
+
 /// Registers the exception classes on the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -64,6 +71,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SolverError", py.get_type::<SolverError>())?;
     m.add("FilterError", py.get_type::<FilterError>())?;
     m.add("PreviewError", py.get_type::<PreviewError>())?;
+    m.add("ScenarioError", py.get_type::<ScenarioError>())?;
     Ok(())
 }
 
@@ -95,6 +103,25 @@ pub fn ik(e: wbik::ik::IkError) -> PyErr {
 /// A filter error.
 pub fn filter(e: jerk_filter::FilterError) -> PyErr {
     FilterError::new_err(e.to_string())
+}
+
+/// A config problem described in words.
+pub fn config_message(msg: &str) -> PyErr {
+    ConfigError::new_err(msg.to_string())
+}
+
+/// An error of the composed controller or of a scenario.
+pub fn controller(e: headsteer::ControllerError) -> PyErr {
+    use headsteer::ControllerError as E;
+    match e {
+        E::Model(m) => model(m),
+        E::Ik(i) => ik(i),
+        E::Filter(f) => filter(f),
+        E::Preview(p) => preview(p),
+        E::Stepper(_) | E::Config(_) => ConfigError::new_err(e.to_string()),
+        E::Command(_) => pyo3::exceptions::PyValueError::new_err(e.to_string()),
+        E::Scenario(_) => ScenarioError::new_err(e.to_string()),
+    }
 }
 
 /// A preview-control error.

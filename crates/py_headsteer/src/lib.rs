@@ -5,6 +5,7 @@
 //! `zmp_preview`); this crate converts numpy arrays, maps the Rust error enums onto a Python
 //! exception hierarchy and releases the GIL around the long calls.
 
+mod controller;
 mod convert;
 mod errors;
 mod filter;
@@ -23,6 +24,9 @@ fn _headsteer(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<filter::MinJerkFilter>()?;
     m.add_class::<preview::PreviewController>()?;
     m.add_class::<ik::WholeBodyIk>()?;
+    m.add_class::<controller::Controller>()?;
+    m.add_function(wrap_pyfunction!(controller::scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(controller::scenarios, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

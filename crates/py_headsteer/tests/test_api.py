@@ -10,8 +10,16 @@ import pytest
 import headsteer as hs
 from headsteer import _headsteer
 
-CLASSES = ["RobotModel", "MinJerkFilter", "PreviewController", "WholeBodyIk"]
-ERRORS = ["HeadsteerError", "ModelError", "ConfigError", "SolverError", "FilterError", "PreviewError"]
+CLASSES = ["RobotModel", "MinJerkFilter", "PreviewController", "WholeBodyIk", "Controller"]
+ERRORS = [
+    "HeadsteerError",
+    "ModelError",
+    "ConfigError",
+    "SolverError",
+    "FilterError",
+    "PreviewError",
+    "ScenarioError",
+]
 STUB = Path(_headsteer.__file__).with_name("_headsteer.pyi")
 
 
@@ -53,6 +61,6 @@ def test_exceptions_and_exports():
         assert issubclass(exc, hs.HeadsteerError) and issubclass(exc, Exception)
         assert name in stubs
     assert hs.HeadsteerError.__bases__ == (Exception,)
-    assert set(hs.__all__) == set(CLASSES + ERRORS + ["WholeBodyIK", "__version__"])
+    assert set(hs.__all__) == set(CLASSES + ERRORS + ["WholeBodyIK", "__version__", "scenario", "scenarios"])
     assert hs.__version__.count(".") == 2
     assert (Path(hs.__file__).parent / "py.typed").exists()

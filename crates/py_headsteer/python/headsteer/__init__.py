@@ -1,13 +1,15 @@
 """headsteer: steer a humanoid robot by its head (Sreenivasa et al., IROS 2009).
 
 The Rust core as numpy-friendly Python classes: ``RobotModel`` (URDF model, kinematics),
-``MinJerkFilter`` (the 6D input filter), ``PreviewController`` (Kajita ZMP preview control)
-and ``WholeBodyIk`` (the paper's strict-priority IK). Units SI (m, kg, s, rad); world z up,
+``MinJerkFilter`` (the 6D input filter), ``PreviewController`` (Kajita ZMP preview control),
+``WholeBodyIk`` (the paper's strict-priority IK) and ``Controller`` (the composed controller;
+``scenario(name)`` gives the paper's scripted inputs). Units SI (m, kg, s, rad); world z up,
 x forward. Errors derive from ``HeadsteerError``.
 """
 
 from ._headsteer import (
     ConfigError,
+    Controller,
     FilterError,
     HeadsteerError,
     MinJerkFilter,
@@ -15,9 +17,12 @@ from ._headsteer import (
     PreviewController,
     PreviewError,
     RobotModel,
+    ScenarioError,
     SolverError,
     WholeBodyIk,
     __version__,
+    scenario,
+    scenarios,
 )
 
 #: The spelling of issue 5; the same class as ``WholeBodyIk``.
@@ -25,6 +30,7 @@ WholeBodyIK = WholeBodyIk
 
 __all__ = [
     "ConfigError",
+    "Controller",
     "FilterError",
     "HeadsteerError",
     "MinJerkFilter",
@@ -32,8 +38,11 @@ __all__ = [
     "PreviewController",
     "PreviewError",
     "RobotModel",
+    "ScenarioError",
     "SolverError",
     "WholeBodyIK",
     "WholeBodyIk",
     "__version__",
+    "scenario",
+    "scenarios",
 ]

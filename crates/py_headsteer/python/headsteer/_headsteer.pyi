@@ -214,3 +214,50 @@ class WholeBodyIk:
     def reports(self) -> list[LevelReport]: ...
     @property
     def dt(self) -> float: ...
+
+class ScenarioError(HeadsteerError): ...
+
+class TickState(TypedDict):
+    t: float
+    q: F64
+    base: F64
+    head: F64
+    com: F64
+    zmp: F64
+    phase: Literal["steering", "stopping", "straightening", "stepping", "recovering"]
+    steps: int
+    filtered: F64
+    refused: bool
+
+class RunResult(TypedDict):
+    t: F64
+    q: F64
+    base: F64
+    head: F64
+    com: F64
+    zmp: F64
+    phase: npt.NDArray[np.int64]
+    phase_names: list[str]
+    steps: npt.NDArray[np.int64]
+    refused: npt.NDArray[np.bool_]
+    footsteps: F64
+    planned_footsteps: F64
+
+class Controller:
+    """The paper's controller: filter, stepper, head rate control, strict IK, preview walking."""
+
+    def __init__(self, model: str | None = None, config: str | None = None) -> None: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def dt(self) -> float: ...
+    def tick(self, command: ArrayIn) -> TickState:
+        """One 5 ms tick; a bad command is refused (``refused``) and treated as no input."""
+    def run(self, commands: ArrayIn) -> RunResult:
+        """A (T, 6) array of commands; releases the GIL."""
+    def state(self) -> TickState: ...
+
+def scenario(name: str) -> F64:
+    """(T, 6) commands of a built-in scenario or a script file, one row per 5 ms."""
+
+def scenarios() -> list[str]: ...

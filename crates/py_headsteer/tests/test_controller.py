@@ -1,0 +1,67 @@
+"""The composed controller from Python: the scenarios, determinism, refused input, errors."""
+
+import numpy as np
+import pytest
+
+import headsteer as hs
+
+
+def test_scenarios_are_the_papers_three():
+    assert hs.scenarios() == ["turn-on-spot", "find-hidden-object", "look-under-table"]
+    cmds = hs.scenario("look-under-table")
+    assert cmds.dtype == np.float64 and cmds.ndim == 2 and cmds.shape[1] == 6
+    assert np.abs(cmds).max() <= 1.0
+    assert cmds[:, 2].min() < -0.5  # the head goes down
+    with pytest.raises(hs.ScenarioError, match="unknown scenario"):
+        hs.scenario("no-such-scenario")
+
+
+def test_run_lowers_the_body_like_the_rust_test():
+    ctl = hs.Controller()
+    out = ctl.run(hs.scenario("look-under-table"))
+    t = len(out["t"])
+    assert out["q"].shape == (t, len(ctl.joint_names)) and out["base"].shape == (t, 4, 4)
+    assert out["com"].shape == (t, 3) and out["zmp"].shape == (t, 2)
+    assert out["com"][0, 2] - out["com"][:, 2].min() >= 0.12  # the pass mark of issue 6
+    assert np.allclose(out["t"], ctl.dt * np.arange(1, t + 1))
+    names = out["phase_names"]
+    assert names[0] == "steering" and set(out["phase"]) <= set(range(len(names)))
+    assert out["footsteps"].shape[1] == 4 and len(out["footsteps"]) == out["steps"][-1]
+    assert not out["refused"].any()
+
+
+def test_same_commands_same_states():
+    cmds = hs.scenario("look-under-table")[:1500]
+    a, b = hs.Controller().run(cmds), hs.Controller().run(cmds)
+    for key in ["q", "base", "head", "com", "zmp"]:
+        assert np.array_equal(a[key], b[key])
+    # tick and run agree, bit for bit.
+    c = hs.Controller()
+    for row in cmds[:300]:
+        s = c.tick(row)
+    assert np.array_equal(s["q"], a["q"][299]) and s["t"] == a["t"][299]
+
+
+def test_bad_commands_are_refused_and_the_robot_stands():
+    ctl = hs.Controller()
+    start = ctl.state()
+    for bad in ([np.nan, 0, 0, 0, 0, 0], [0, 0, 3.0, 0, 0, 0], [0, 0, 0, 0, np.inf, 0]):
+        s = ctl.tick(np.array(bad, dtype=np.float64))
+        assert s["refused"]
+    assert np.all(np.isfinite(s["q"]))
+    assert np.abs(s["com"] - start["com"]).max() < 1e-3
+    with pytest.raises(ValueError, match=r"\(6,\)"):
+        ctl.tick(np.zeros(5))
+    with pytest.raises(TypeError):
+        ctl.tick(np.zeros(6, dtype=np.float32))
+    with pytest.raises(ValueError, match=r"\(T, 6\)"):
+        ctl.run(np.zeros((10, 5)))
+
+
+def test_config_errors(tmp_path):
+    with pytest.raises(hs.ConfigError):
+        hs.Controller(model="robot.urdf")  # a URDF needs its config
+    bad = tmp_path / "robot.toml"
+    bad.write_text('name = "x"\n')
+    with pytest.raises(hs.ConfigError):
+        hs.Controller(config=str(bad))
