@@ -132,23 +132,41 @@ impl Controller {
     /// (T,), ``q`` (T, nq), ``base`` and ``head`` (T, 4, 4), ``com`` (T, 3), ``zmp`` (T, 2),
     /// ``phase`` (T,) int codes into ``phase_names``, ``steps`` (T,), ``refused`` (T,) bool,
     /// and ``footsteps`` (K, 4) the steps executed so far, rows ``[foot, x, y, yaw]`` (foot
-    /// 0 left, 1 right; m, rad), ``planned_footsteps`` likewise. Releases the GIL.
+    /// 0 left, 1 right; m, rad), ``planned_footsteps`` likewise. With ``log`` (a path), the
+    /// run is also recorded as an MCAP file (see ``read_log``; ``name`` labels it). Releases
+    /// the GIL.
+    #[pyo3(signature = (commands, log = None, name = "python"))]
     fn run<'py>(
         &mut self,
         py: Python<'py>,
         commands: &Bound<'py, PyAny>,
+        log: Option<&str>,
+        name: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
         let (t, flat) = convert::rows(commands, "commands", 6)?;
         let inner = &mut self.inner;
-        let states: Vec<State> = py.detach(|| {
-            (0..t)
-                .map(|k| {
+        let states = py
+            .detach(|| -> Result<Vec<State>, headsteer::LogError> {
+                let info = headsteer::RunInfo::new(name, "run from Python", "kinematic");
+                let mut logger = log
+                    .map(|p| headsteer::Logger::create(p, inner, &info, Default::default()))
+                    .transpose()?;
+                let mut states = Vec::with_capacity(t);
+                for k in 0..t {
                     let mut axes = [0.0; 6];
                     axes.copy_from_slice(&flat[k * 6..k * 6 + 6]);
-                    inner.tick(&Command::new(axes)).clone()
-                })
-                .collect()
-        });
+                    let cmd = Command::new(axes);
+                    states.push(inner.tick(&cmd).clone());
+                    if let Some(l) = logger.as_mut() {
+                        l.log_tick(&cmd, inner, None)?;
+                    }
+                }
+                if let Some(l) = logger {
+                    l.finish()?;
+                }
+                Ok(states)
+            })
+            .map_err(|e| errors::headsteer_error(e.to_string()))?;
         let nq = self.inner.config().robot.model.nq();
         let d = PyDict::new(py);
         d.set_item("t", PyArray1::from_iter(py, states.iter().map(|s| s.time)))?;

@@ -105,6 +105,11 @@ pub fn filter(e: jerk_filter::FilterError) -> PyErr {
     FilterError::new_err(e.to_string())
 }
 
+/// A problem without a more specific class (e.g. an unreadable log file).
+pub fn headsteer_error(msg: String) -> PyErr {
+    HeadsteerError::new_err(msg)
+}
+
 /// A config problem described in words.
 pub fn config_message(msg: &str) -> PyErr {
     ConfigError::new_err(msg.to_string())

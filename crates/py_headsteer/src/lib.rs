@@ -10,6 +10,7 @@ mod convert;
 mod errors;
 mod filter;
 mod ik;
+mod log;
 mod model;
 mod preview;
 
@@ -27,6 +28,7 @@ fn _headsteer(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<controller::Controller>()?;
     m.add_function(wrap_pyfunction!(controller::scenario, m)?)?;
     m.add_function(wrap_pyfunction!(controller::scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(log::read_log, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

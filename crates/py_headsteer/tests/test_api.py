@@ -61,6 +61,6 @@ def test_exceptions_and_exports():
         assert issubclass(exc, hs.HeadsteerError) and issubclass(exc, Exception)
         assert name in stubs
     assert hs.HeadsteerError.__bases__ == (Exception,)
-    assert set(hs.__all__) == set(CLASSES + ERRORS + ["WholeBodyIK", "__version__", "scenario", "scenarios"])
+    assert set(hs.__all__) == set(CLASSES + ERRORS + ["WholeBodyIK", "__version__", "read_log", "scenario", "scenarios"])
     assert hs.__version__.count(".") == 2
     assert (Path(hs.__file__).parent / "py.typed").exists()

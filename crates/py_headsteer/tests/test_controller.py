@@ -65,3 +65,29 @@ def test_config_errors(tmp_path):
     bad.write_text('name = "x"\n')
     with pytest.raises(hs.ConfigError):
         hs.Controller(config=str(bad))
+
+
+def test_run_records_a_log_that_read_log_reads_back(tmp_path):
+    path = tmp_path / "run.mcap"
+    cmds = hs.scenario("look-under-table")[:1200]
+    ctl = hs.Controller()
+    out = ctl.run(cmds, log=str(path), name="under-table-start")
+    log = hs.read_log(str(path))
+    assert log["meta"]["scenario"] == "under-table-start" and log["meta"]["world"] == "kinematic"
+    assert log["meta"]["dt"] == 0.005 and log["meta"]["joint_names"] == ctl.joint_names
+    st = log["state"]
+    # One state per tick plus the initial one; the logged values are the run's, bit for bit.
+    assert st["q"].shape == (len(cmds) + 1, len(ctl.joint_names))
+    assert np.array_equal(st["q"][1:], out["q"]) and np.array_equal(st["com"][1:], out["com"])
+    assert np.array_equal(st["t"][1:], out["t"])
+    assert np.allclose(st["base"][1:], out["base"], atol=1e-12)
+    assert np.array_equal(log["input_raw"]["axes"], cmds)
+    assert log["input_filtered"]["axes"].shape == cmds.shape
+    assert st["phase"][0] == "steering" and len(log["log"]) >= 1
+    assert log["sim"] == {}
+    with pytest.raises(hs.HeadsteerError):
+        hs.read_log(str(tmp_path / "missing.mcap"))
+    bad = tmp_path / "bad.mcap"
+    bad.write_bytes(path.read_bytes()[:1000])
+    with pytest.raises(hs.HeadsteerError):
+        hs.read_log(str(bad))

@@ -3,7 +3,8 @@
 The Rust core as numpy-friendly Python classes: ``RobotModel`` (URDF model, kinematics),
 ``MinJerkFilter`` (the 6D input filter), ``PreviewController`` (Kajita ZMP preview control),
 ``WholeBodyIk`` (the paper's strict-priority IK) and ``Controller`` (the composed controller;
-``scenario(name)`` gives the paper's scripted inputs). Units SI (m, kg, s, rad); world z up,
+``scenario(name)`` gives the paper's scripted inputs, ``read_log(path)`` reads a run's
+MCAP log). Units SI (m, kg, s, rad); world z up,
 x forward. Errors derive from ``HeadsteerError``.
 """
 
@@ -21,6 +22,7 @@ from ._headsteer import (
     SolverError,
     WholeBodyIk,
     __version__,
+    read_log,
     scenario,
     scenarios,
 )
@@ -43,6 +45,7 @@ __all__ = [
     "WholeBodyIK",
     "WholeBodyIk",
     "__version__",
+    "read_log",
     "scenario",
     "scenarios",
 ]

@@ -253,11 +253,15 @@ class Controller:
     def dt(self) -> float: ...
     def tick(self, command: ArrayIn) -> TickState:
         """One 5 ms tick; a bad command is refused (``refused``) and treated as no input."""
-    def run(self, commands: ArrayIn) -> RunResult:
-        """A (T, 6) array of commands; releases the GIL."""
+    def run(self, commands: ArrayIn, log: str | None = None, name: str = "python") -> RunResult:
+        """A (T, 6) array of commands, optionally recorded to an MCAP file; releases the GIL."""
     def state(self) -> TickState: ...
 
 def scenario(name: str) -> F64:
     """(T, 6) commands of a built-in scenario or a script file, one row per 5 ms."""
 
 def scenarios() -> list[str]: ...
+
+def read_log(path: str) -> dict[str, object]:
+    """A run's MCAP file as dicts of numpy arrays: meta, input_raw, input_filtered, state,
+    footsteps, log, sim."""
