@@ -189,10 +189,11 @@ fn null_space_and_clarabel_paths_agree() {
     );
     assert!(constrained > 100, "the comparison covered active bounds");
     assert!(exact_ticks > ticks * 3 / 4, "the reference certified most ticks");
-    // Measured 9e-8 (relative to the largest velocity): both answers are verified KKT points;
-    // the residue is the conditioning of the weighted posture level (arm weights 100, damping
-    // 1e-3) times rounding. The brute-force test checks exactness to 1e-8 (`ik_reference.rs`).
-    assert!(worst_exact < 5e-7, "paths differ by {worst_exact} where the reference is exact");
+    // Measured 4.9e-7 (relative to the largest velocity): both answers are verified KKT
+    // points, to a 1e-9 feasibility tolerance in the whitened coordinates of the bounded
+    // levels, amplified by the conditioning of the weighted posture level (arm weights 100,
+    // damping 1e-3). The brute-force test checks exactness to 1e-8 (`ik_reference.rs`).
+    assert!(worst_exact < 2e-6, "paths differ by {worst_exact} where the reference is exact");
     assert!(worst_any < 1e-3, "paths differ by {worst_any}");
 }
 

@@ -116,6 +116,9 @@ pub(crate) struct QpCache {
     gram: Option<Buf>,
     lambda: Vec<f64>,
     wp: Vec<f64>,
+    x0_scratch: Vec<f64>,
+    /// Skip the dual active-set method (tests of the Clarabel route).
+    pub(crate) clarabel_only: bool,
     /// Whether the last solve ended on a verified KKT point (see `polish`).
     pub exact: bool,
     /// Clarabel solves so far.
@@ -247,14 +250,12 @@ impl QpCache {
         self.w.clear();
         self.w.resize(n, 0.0);
         self.exact = true;
-        // First the exact active-set iteration from the empty set (rows are added most
-        // violated first): with a handful of bounds active it ends in a few steps on a
-        // verified KKT point, and Clarabel is not needed.
-        self.active.clear();
-        self.active.extend(0..kept_eq);
+        // First the exact dual active-set method (Goldfarb–Idnani on the least-distance
+        // form): with a handful of bounds active it ends in a few steps on a verified KKT
+        // point, and Clarabel is not needed.
         let its = if m == 0 {
             0
-        } else if self.polish(n, kept_eq) {
+        } else if kept_eq == 0 && !self.clarabel_only && self.dual_active_set(n) {
             self.warm_hits += 1;
             0
         } else {
@@ -469,6 +470,133 @@ impl QpCache {
         }
     }
 
+    /// The Goldfarb–Idnani dual method for `min ½‖w‖²  s.t.  G w ≤ h` (rows of `self.rows`,
+    /// `self.rhs`): from the unconstrained optimum `w = 0`, take the most violated row and
+    /// move along its direction projected on the null space of the active rows, dropping an
+    /// active row whose multiplier reaches zero first (partial step), adding the row once it
+    /// holds (full step). The dual objective grows at every step, so it terminates; the end
+    /// point is checked against the KKT conditions. Returns false (and leaves `self.w`) on an
+    /// infeasible or numerically degenerate problem.
+    fn dual_active_set(&mut self, n: usize) -> bool {
+        let m = self.rhs.len();
+        let mut w = std::mem::take(&mut self.wp);
+        w.clear();
+        w.resize(n, 0.0);
+        let mut g = self.gram.take().unwrap_or_else(|| Buf::new(n, n));
+        if g.ld < n || g.data.len() < n * g.ld {
+            g = Buf::new(n, n);
+        }
+        self.active.clear();
+        self.lambda.clear();
+        let mut r = std::mem::take(&mut self.w); // scratch for (A Aᵀ)⁻¹ A g_p
+        let mut z = vec![0.0; 0];
+        std::mem::swap(&mut z, &mut self.x0_scratch);
+        z.clear();
+        z.resize(n, 0.0);
+        let mut ok = false;
+        'outer: for _ in 0..4 * m + 8 {
+            let rows = &self.rows;
+            let row = |i: usize| &rows[i * n..(i + 1) * n];
+            let dotw = |i: usize, w: &[f64]| row(i).iter().zip(w).map(|(a, b)| a * b).sum::<f64>();
+            // Most violated row not yet active (rows are unit vectors: 1e-9 is rounding).
+            let mut p = usize::MAX;
+            let mut worst = 1e-9;
+            for i in 0..m {
+                let v = dotw(i, &w) - self.rhs[i];
+                if v > worst && !self.active.contains(&i) {
+                    worst = v;
+                    p = i;
+                }
+            }
+            if p == usize::MAX {
+                ok = true;
+                break;
+            }
+            let mut lam_p = 0.0;
+            for _ in 0..m + 2 {
+                let k = self.active.len();
+                for a in 0..k {
+                    for b in 0..=a {
+                        let v: f64 = row(self.active[a])
+                            .iter()
+                            .zip(row(self.active[b]))
+                            .map(|(x, y)| x * y)
+                            .sum();
+                        g.set(a, b, v);
+                    }
+                }
+                if k > 0 && !cholesky(&mut g, k) {
+                    break 'outer;
+                }
+                r.clear();
+                r.extend(
+                    self.active
+                        .iter()
+                        .map(|&a| row(a).iter().zip(row(p)).map(|(x, y)| x * y).sum::<f64>()),
+                );
+                if k > 0 {
+                    super::dense::cholesky_solve(&g, k, &mut r);
+                }
+                z.copy_from_slice(row(p));
+                for (j, &a) in self.active.iter().enumerate() {
+                    for (zi, ai) in z.iter_mut().zip(row(a)) {
+                        *zi -= r[j] * ai;
+                    }
+                }
+                // Partial step: the first active multiplier to reach zero.
+                let (mut t1, mut drop) = (f64::INFINITY, usize::MAX);
+                for (j, (&lj, &rj)) in self.lambda.iter().zip(&r).enumerate() {
+                    if rj > 1e-12 && lj / rj < t1 {
+                        t1 = lj / rj;
+                        drop = j;
+                    }
+                }
+                // Full step: the violated row holds.
+                let zg: f64 = z.iter().zip(row(p)).map(|(a, b)| a * b).sum();
+                let viol = dotw(p, &w) - self.rhs[p];
+                let t2 = if zg > 1e-12 { viol.max(0.0) / zg } else { f64::INFINITY };
+                let t = t1.min(t2);
+                if !t.is_finite() {
+                    break 'outer; // infeasible (or degenerate): leave it to Clarabel
+                }
+                for (wi, zi) in w.iter_mut().zip(&z) {
+                    *wi -= t * zi;
+                }
+                for (lj, rj) in self.lambda.iter_mut().zip(&r) {
+                    *lj -= t * rj;
+                }
+                lam_p += t;
+                if t2 <= t1 {
+                    self.active.push(p);
+                    self.lambda.push(lam_p);
+                    continue 'outer;
+                }
+                self.active.remove(drop);
+                self.lambda.remove(drop);
+            }
+            break;
+        }
+        // Verify: feasible everywhere, active rows tight, multipliers non-negative.
+        if ok {
+            let rows = &self.rows;
+            let dotw =
+                |i: usize| rows[i * n..(i + 1) * n].iter().zip(&w).map(|(a, b)| a * b).sum::<f64>();
+            ok = (0..m).all(|i| dotw(i) <= self.rhs[i] + 1e-9)
+                && self.active.iter().all(|&i| (dotw(i) - self.rhs[i]).abs() <= 1e-9)
+                && self.lambda.iter().all(|&l| l >= -1e-12);
+        }
+        self.w = r;
+        self.w.clear();
+        self.w.resize(n, 0.0);
+        if ok {
+            self.w.copy_from_slice(&w);
+        }
+        self.x0_scratch = z;
+        self.wp = w;
+        self.gram = Some(g);
+        ok
+    }
+
     /// Replaces the interior-point `w` by the exact optimum, found by an active-set iteration
     /// started from the interior point's active set: solve the least-distance point of the
     /// active rows, `w = Aₐᵀ λ` with `(Aₐ Aₐᵀ) λ = bₐ`; drop an inequality whose multiplier has
@@ -652,6 +780,12 @@ mod tests {
             cache.solve(&qp, &mut x).unwrap();
             let exact = brute_force(&qp);
             let err = (0..n).map(|i| (x[i] - exact[i]).abs()).fold(0.0, f64::max);
+            // The Clarabel route (the fallback), polished, on the same problem.
+            let mut y = vec![0.0; n];
+            cache.clarabel_only = true;
+            cache.solve(&qp, &mut y).unwrap();
+            cache.clarabel_only = false;
+            let err = (0..n).map(|i| (y[i] - exact[i]).abs()).fold(err, f64::max);
             let scale = exact.amax().max(1.0);
             worst = worst.max(err / scale);
         }
