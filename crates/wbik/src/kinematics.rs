@@ -123,6 +123,18 @@ impl Model {
         Ok(())
     }
 
+    fn check_jacobian(&self, data: &Data, cols: usize) -> Result<(), ModelError> {
+        self.check_data(data)?;
+        if cols != self.nv() {
+            return Err(ModelError::Dimension {
+                what: "jacobian columns",
+                expected: self.nv(),
+                got: cols,
+            });
+        }
+        Ok(())
+    }
+
     fn check_data(&self, data: &Data) -> Result<(), ModelError> {
         if !data.valid || data.body_pose.len() != self.bodies().len() {
             return Err(ModelError::Config(
@@ -140,14 +152,7 @@ impl Model {
         frame: FrameId,
         out: &mut Matrix6xX<f64>,
     ) -> Result<(), ModelError> {
-        self.check_data(data)?;
-        if out.ncols() != self.nv() {
-            return Err(ModelError::Dimension {
-                what: "jacobian columns",
-                expected: self.nv(),
-                got: out.ncols(),
-            });
-        }
+        self.check_jacobian(data, out.ncols())?;
         let f = self
             .frames()
             .get(frame.0)
@@ -178,14 +183,7 @@ impl Model {
 
     /// Jacobian of the centre of mass (3 × (6 + nq)) from the last evaluation.
     pub fn com_jacobian(&self, data: &Data, out: &mut Matrix3xX<f64>) -> Result<(), ModelError> {
-        self.check_data(data)?;
-        if out.ncols() != self.nv() {
-            return Err(ModelError::Dimension {
-                what: "jacobian columns",
-                expected: self.nv(),
-                got: out.ncols(),
-            });
-        }
+        self.check_jacobian(data, out.ncols())?;
         let m = self.total_mass();
         let c = data.com - data.base.translation.vector;
         out.fixed_view_mut::<3, 3>(0, 0).fill_with_identity();

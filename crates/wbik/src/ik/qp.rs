@@ -133,6 +133,20 @@ impl std::fmt::Debug for QpCache {
     }
 }
 
+/// Cholesky factor of the Gram matrix of the `active` rows (each `n` long in `rows`) into
+/// `g`; false if it is not positive definite or a pivot's root falls to `min_pivot` or below.
+fn factor_gram(g: &mut Buf, rows: &[f64], n: usize, active: &[usize], min_pivot: f64) -> bool {
+    let row = |i: usize| &rows[i * n..(i + 1) * n];
+    let k = active.len();
+    for a in 0..k {
+        for b in 0..=a {
+            let v: f64 = row(active[a]).iter().zip(row(active[b])).map(|(x, y)| x * y).sum();
+            g.set(a, b, v);
+        }
+    }
+    k == 0 || (cholesky(g, k) && (0..k).all(|i| g.at(i, i) > min_pivot))
+}
+
 /// Identity upper-triangular CSC pattern (the least-distance objective).
 fn identity_csc(n: usize, vals: &[f64]) -> CscMatrix<f64> {
     CscMatrix::new(n, n, (0..=n).collect(), (0..n).collect(), vals.to_vec())
@@ -515,17 +529,7 @@ impl QpCache {
             let mut lam_p = 0.0;
             for _ in 0..m + 2 {
                 let k = self.active.len();
-                for a in 0..k {
-                    for b in 0..=a {
-                        let v: f64 = row(self.active[a])
-                            .iter()
-                            .zip(row(self.active[b]))
-                            .map(|(x, y)| x * y)
-                            .sum();
-                        g.set(a, b, v);
-                    }
-                }
-                if k > 0 && !cholesky(&mut g, k) {
+                if !factor_gram(&mut g, rows, n, &self.active, 0.0) {
                     break 'outer;
                 }
                 r.clear();
@@ -619,17 +623,7 @@ impl QpCache {
             }
             let rows = &self.rows;
             let row = |i: usize| &rows[i * n..(i + 1) * n];
-            for a in 0..k {
-                for b in 0..=a {
-                    let v: f64 = row(self.active[a])
-                        .iter()
-                        .zip(row(self.active[b]))
-                        .map(|(x, y)| x * y)
-                        .sum();
-                    g.set(a, b, v);
-                }
-            }
-            if k > 0 && !(cholesky(&mut g, k) && (0..k).all(|i| g.at(i, i) > 1e-5)) {
+            if !factor_gram(&mut g, rows, n, &self.active, 1e-5) {
                 break;
             }
             self.lambda.clear();
