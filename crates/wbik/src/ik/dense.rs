@@ -46,44 +46,62 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 /// In-place Cholesky of the leading `n × n` block of a symmetric positive-definite `g`
 /// (lower triangle used and overwritten). Returns false if a pivot is not positive.
+/// Right-looking, by columns, so every inner loop runs over contiguous memory.
 pub(crate) fn cholesky(g: &mut Buf, n: usize) -> bool {
+    let ld = g.ld;
     for j in 0..n {
-        let mut d = g.at(j, j);
-        for k in 0..j {
-            d -= g.at(j, k) * g.at(j, k);
-        }
+        let (left, right) = g.data.split_at_mut((j + 1) * ld);
+        let col = &mut left[j * ld..j * ld + n];
+        let d = col[j];
         if d <= 0.0 || !d.is_finite() {
             return false;
         }
         let d = d.sqrt();
-        g.set(j, j, d);
-        for i in j + 1..n {
-            let mut s = g.at(i, j);
-            for k in 0..j {
-                s -= g.at(i, k) * g.at(j, k);
+        col[j] = d;
+        for v in &mut col[j + 1..n] {
+            *v /= d;
+        }
+        // Trailing update: column k (rows k..n) -= L[k, j] · L[k..n, j].
+        for k in j + 1..n {
+            let lkj = col[k];
+            if lkj != 0.0 {
+                let ck = &mut right[(k - j - 1) * ld + k..(k - j - 1) * ld + n];
+                for (c, l) in ck.iter_mut().zip(&col[k..n]) {
+                    *c -= lkj * l;
+                }
             }
-            g.set(i, j, s / d);
         }
     }
     true
 }
 
+/// Solves `L y = b` in place (forward substitution, by columns).
+pub(crate) fn forward_solve(l: &Buf, n: usize, x: &mut [f64]) {
+    for c in 0..n {
+        let col = l.col(c, n);
+        let xc = x[c] / col[c];
+        x[c] = xc;
+        if xc != 0.0 {
+            for (xi, lc) in x[c + 1..n].iter_mut().zip(&col[c + 1..n]) {
+                *xi -= xc * lc;
+            }
+        }
+    }
+}
+
+/// Solves `Lᵀ x = y` in place (back substitution, dot products down columns).
+pub(crate) fn backward_solve(l: &Buf, n: usize, x: &mut [f64]) {
+    for i in (0..n).rev() {
+        let col = l.col(i, n);
+        let s = x[i] - dot(&col[i + 1..n], &x[i + 1..n]);
+        x[i] = s / col[i];
+    }
+}
+
 /// Solves `L Lᵀ x = b` in place with the factor from [`cholesky`].
 pub(crate) fn cholesky_solve(l: &Buf, n: usize, x: &mut [f64]) {
-    for i in 0..n {
-        let mut s = x[i];
-        for k in 0..i {
-            s -= l.at(i, k) * x[k];
-        }
-        x[i] = s / l.at(i, i);
-    }
-    for i in (0..n).rev() {
-        let mut s = x[i];
-        for k in i + 1..n {
-            s -= l.at(k, i) * x[k];
-        }
-        x[i] = s / l.at(i, i);
-    }
+    forward_solve(l, n, x);
+    backward_solve(l, n, x);
 }
 
 /// Column-pivoted Householder QR of the leading `rows × cols` block of `x`, stopping at the
@@ -146,10 +164,11 @@ pub(crate) fn householder_rank(
                 let c = &x.col(j, rows)[k..];
                 dot(u, c)
             } * t;
-            for i in k..rows {
-                let u = x.at(i, k);
-                let v = x.at(i, j) - s * u;
-                x.set(i, j, v);
+            let ld = x.ld;
+            let (left, right) = x.data.split_at_mut(j * ld);
+            let u = &left[k * ld + k..k * ld + rows];
+            for (c, ui) in right[k..rows].iter_mut().zip(u) {
+                *c -= s * ui;
             }
             let r = x.at(k, j);
             norms[j] = (norms[j] - r * r).max(0.0);
@@ -175,21 +194,20 @@ pub(crate) fn apply_reflectors_right(
         let t = tau[k];
         let u = &x.col(k, rows)[k..];
         // w = Z[:, start+k..] u
-        tmp[..n].fill(0.0);
+        let w = &mut tmp[..n];
+        w.fill(0.0);
         for (ii, &ui) in u.iter().enumerate() {
             if ui != 0.0 {
-                let c = z.col(start + k + ii, n);
-                for r in 0..n {
-                    tmp[r] += c[r] * ui;
+                for (wr, cr) in w.iter_mut().zip(z.col(start + k + ii, n)) {
+                    *wr += cr * ui;
                 }
             }
         }
         for (ii, &ui) in u.iter().enumerate() {
             let f = t * ui;
             if f != 0.0 {
-                let c = z.col_mut(start + k + ii, n);
-                for r in 0..n {
-                    c[r] -= tmp[r] * f;
+                for (cr, wr) in z.col_mut(start + k + ii, n).iter_mut().zip(w.iter()) {
+                    *cr -= wr * f;
                 }
             }
         }

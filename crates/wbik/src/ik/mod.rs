@@ -455,7 +455,12 @@ impl WholeBodyIk {
             1 => &[1],
             _ => &[hard, 1],
         };
-        for &count in passes {
+        for (pass, &count) in passes.iter().enumerate() {
+            // The second re-projection only matters if the first moved enough to leave a
+            // linearisation error of its own (~ (|v|·dt)², negligible below 1e-5 per tick).
+            if pass > 0 && self.ws.v.iter().all(|v| v.abs() * dt < 1e-5) {
+                break;
+            }
             let q1 = std::mem::take(&mut self.ws.q_new);
             let ws = &mut self.ws;
             ws.spent.copy_from_slice(&ws.total);
@@ -689,9 +694,18 @@ impl WholeBodyIk {
                 let row: &[f64] = &ws.a.data[src..src + n];
                 ws.mt.data[dst..dst + n].copy_from_slice(row);
             } else {
-                for c in 0..d {
-                    let v = dot(ws.a.col(i, n), ws.z.col(s + c, n));
-                    ws.mt.set(c, i, v);
+                // Rows are sparse (a foot moves through 12 of 36 velocities, a posture row
+                // through one): accumulate over the non-zeros, a row of Z each.
+                let (ld, zld) = (ws.mt.ld, ws.z.ld);
+                let out = &mut ws.mt.data[i * ld..i * ld + d];
+                out.fill(0.0);
+                for (j, &aij) in ws.a.col(i, n).iter().enumerate() {
+                    if aij != 0.0 {
+                        let zrow = ws.z.data[(s * zld + j)..].iter().step_by(zld);
+                        for (o, zj) in out.iter_mut().zip(zrow) {
+                            *o += aij * zj;
+                        }
+                    }
                 }
             }
         }
@@ -804,16 +818,28 @@ impl WholeBodyIk {
             }
             let ws = &self.ws;
             let p = &mut self.problem;
-            p.reset(d);
-            for i in 0..d {
-                for j in 0..d {
-                    let mut acc = if i == j { mu2 } else { 0.0 };
-                    for rr in 0..m {
-                        acc += ws.mt.at(i, rr) * ws.mt.at(j, rr);
-                    }
-                    p.p[j * d + i] = 2.0 * acc;
+            if round == 0 {
+                // The objective is the same every round: P = 2(MᵀM + μ²I), q = −2Mᵀr, built
+                // from M's rows by rank-one updates over contiguous memory.
+                p.reset(d);
+                for i in 0..d {
+                    p.p[i * d + i] = 2.0 * mu2;
                 }
-                p.q[i] = -2.0 * (0..m).map(|rr| ws.mt.at(i, rr) * ws.r[rr]).sum::<f64>();
+                for rr in 0..m {
+                    let row = ws.mt.col(rr, d);
+                    let rhs = ws.r[rr];
+                    for (a, &ra) in row.iter().enumerate() {
+                        if ra == 0.0 {
+                            continue;
+                        }
+                        p.q[a] -= 2.0 * ra * rhs;
+                        for (pa, rb) in p.p[a * d..a * d + d].iter_mut().zip(row) {
+                            *pa += 2.0 * ra * rb;
+                        }
+                    }
+                }
+            } else {
+                p.clear_rows();
             }
             for i in 6..n {
                 if !ws.active[i] {

@@ -73,6 +73,14 @@ pub(crate) struct DenseQp {
 }
 
 impl DenseQp {
+    /// Drops the constraint rows, keeping the objective.
+    pub fn clear_rows(&mut self) {
+        self.eq.clear();
+        self.e.clear();
+        self.g.clear();
+        self.h.clear();
+    }
+
     /// Clears the problem to `n` variables, keeping the buffers.
     pub fn reset(&mut self, n: usize) {
         self.n = n;
@@ -218,13 +226,7 @@ impl QpCache {
             let start = self.rows.len();
             self.rows.extend_from_slice(row);
             let r = &mut self.rows[start..];
-            for i in 0..n {
-                let mut s = r[i];
-                for c in 0..i {
-                    s -= l.at(i, c) * r[c];
-                }
-                r[i] = s / l.at(i, i);
-            }
+            super::dense::forward_solve(l, n, r);
             let norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
             let b = rhs - row.iter().zip(&self.x0).map(|(a, x)| a * x).sum::<f64>();
             if norm < 1e-12 {
@@ -286,13 +288,7 @@ impl QpCache {
         };
         // x = x0 + L⁻ᵀ w (back substitution).
         let mut w = std::mem::take(&mut self.w);
-        for i in (0..n).rev() {
-            let mut s = w[i];
-            for k in i + 1..n {
-                s -= l.at(k, i) * w[k];
-            }
-            w[i] = s / l.at(i, i);
-        }
+        super::dense::backward_solve(l, n, &mut w);
         for i in 0..n {
             x[i] = self.x0[i] + w[i];
         }
