@@ -75,6 +75,12 @@ pub struct Controller {
     posture: Vec<f64>,
     chest_joints: Vec<usize>,
     chest_from: Vec<f64>,
+    /// How far the head can yaw from the waist (rad): the reach of the torso and neck yaw
+    /// joints, less a margin. The head target is kept within it.
+    head_yaw_reach: f64,
+    /// How far the head target may roll from the vertical (rad): the reach of the torso and
+    /// neck roll joints, plus a small lean of the whole body.
+    head_roll_reach: f64,
     data: Data,
     ids: Frames,
     last: StepperOutput,
@@ -113,6 +119,29 @@ fn sole_pose(f: &FootPose) -> Pose {
     )
 }
 
+/// The reach of the head relative to the waist about world axis `axis` (0 = x, roll; 2 = z,
+/// yaw), rad: the joints that move the head but no sole and turn about that axis in the
+/// initial configuration, each to the nearer of its limits.
+fn head_reach(
+    model: &wbik::Model,
+    data: &Data,
+    head: FrameId,
+    left: FrameId,
+    right: FrameId,
+    axis: usize,
+) -> f64 {
+    let legs = |j: &usize| model.support(left).contains(j) || model.support(right).contains(j);
+    model
+        .support(head)
+        .iter()
+        .filter(|j| !legs(j) && data.joint_axis(**j)[axis].abs() > 0.9)
+        .map(|&j| {
+            let l = model.joints()[j].limits;
+            l.upper.abs().min(l.lower.abs())
+        })
+        .sum()
+}
+
 fn mean_yaw(feet: &Feet) -> f64 {
     let (a, b) = (feet.left.yaw, feet.right.yaw);
     a + zmp_preview::wrap_angle(b - a) / 2.0
@@ -149,6 +178,8 @@ impl Controller {
             .collect();
         let mut data = Data::new(model);
         model.forward_kinematics(&mut data, &base, &q)?;
+        let head_yaw_reach = head_reach(model, &data, ids.head, left, right, 2) - 0.1;
+        let head_roll_reach = head_reach(model, &data, ids.head, left, right, 0) + 0.1;
         let feet = Feet {
             left: foot_pose(data.frame_pose(left)),
             right: foot_pose(data.frame_pose(right)),
@@ -203,6 +234,8 @@ impl Controller {
             posture: half_sitting.clone(),
             chest_from: vec![0.0; chest_joints.len()],
             chest_joints,
+            head_yaw_reach,
+            head_roll_reach,
             half_sitting,
             q,
             data,
@@ -372,6 +405,21 @@ impl Controller {
         let angle = head.rotation.angle_to(&r);
         if angle > c.leash_angular {
             r = head.rotation.slerp(&r, c.leash_angular / angle);
+        }
+        // Beyond the yaw reach of torso and neck the IK would turn the head by tilting the
+        // whole body (which a real robot does not survive): keep the target within it. The
+        // same for roll: without a roll joint in the neck, a rolled head (also the result of
+        // yawing a pitched head in its own frame) leans the body over one leg and stretches
+        // the legs into their singularity.
+        let rel = zmp_preview::wrap_angle(yaw_of(&r) - yaw_of(&waist.rotation));
+        if rel.abs() > self.head_yaw_reach {
+            let excess = rel - self.head_yaw_reach.copysign(rel);
+            r = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -excess) * r;
+        }
+        let (roll, pitch, yaw) = r.euler_angles();
+        if roll.abs() > self.head_roll_reach {
+            let roll = roll.clamp(-self.head_roll_reach, self.head_roll_reach);
+            r = UnitQuaternion::from_euler_angles(roll, pitch, yaw);
         }
         let standing = out.phase == Phase::Steering || out.phase == Phase::Stopping;
         if !standing {

@@ -15,6 +15,7 @@ pub mod log;
 pub mod plot;
 pub mod replay;
 pub mod scenario;
+pub mod sim;
 
 pub use command::{AXES, Command};
 pub use config::{Config, ControllerSettings};
@@ -22,8 +23,13 @@ pub use controller::{Controller, State};
 pub use error::ControllerError;
 pub use log::{LogError, LogSettings, Logger, RunInfo, SimSample};
 pub use scenario::{Recorder, Scenario, Summary};
+pub use sim::{
+    Camera, Observation, Simulation, SimulationError, SimulationSettings, StabilizerSettings,
+    Trajectory, run_rapier, run_rapier_logged, run_rapier_with, scenario_scene, scene_by_name,
+};
 
 pub use jerk_filter;
+pub use sim_rapier;
 pub use stepper;
 pub use wbik;
 pub use zmp_preview;

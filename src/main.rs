@@ -1,9 +1,12 @@
 //! `headsteer`: the demo and the command line.
 //!
-//! - `headsteer` (no arguments) or `headsteer demo [--out DIR]`: the demo: the paper's three
-//!   scenarios, a summary table; their MCAP logs and figures go to `out/` (or DIR).
-//! - `headsteer run --scenario NAME [--world kinematic] [--model URDF --config TOML] [--json]
-//!   [--log FILE.mcap]`
+//! - `headsteer` (no arguments) or `headsteer demo [--out DIR] [--world rapier|kinematic]`: the
+//!   demo: the paper's three scenarios in the Rapier world, a summary table; their MCAP logs
+//!   and figures go to `out/` (or DIR).
+//! - `headsteer run --scenario NAME [--world kinematic|rapier] [--model URDF --config TOML]
+//!   [--json] [--log FILE.mcap]`
+//! - `headsteer soak [--sessions N] [--duration S] [--seed K] [--threads T] [--no-pushes]`:
+//!   seeded random steering sessions in the Rapier world; falls, worst CoP margin, time.
 //! - `headsteer replay FILE.mcap`: re-runs a logged run and checks every state bit for bit.
 //! - `headsteer plot FILE.mcap --out DIR`: the paper's figures of a logged run, PNG and SVG.
 //! - `headsteer scenarios`: the built-in scenarios.
@@ -16,11 +19,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use headsteer::sim::soak;
 use headsteer::{
-    Config, ControllerError, LogSettings, Scenario, Summary, plot, replay, run_kinematic,
-    run_kinematic_logged,
+    Config, ControllerError, LogSettings, Scenario, SimulationSettings, Summary, plot, replay,
+    run_kinematic, run_kinematic_logged, run_rapier, run_rapier_logged,
 };
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 #[derive(Parser)]
 #[command(name = "headsteer", version, about = "Steer a humanoid robot by its head")]
@@ -33,6 +37,8 @@ struct Cli {
 enum World {
     /// The robot follows the controller's configuration exactly.
     Kinematic,
+    /// A Rapier multibody driven by joint names, with the stabilizer (crates/sim_rapier).
+    Rapier,
 }
 
 #[derive(clap::Args, Clone)]
@@ -69,6 +75,29 @@ enum Cmd {
         /// Output folder for the logs and figures.
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
+        /// The world the controller drives.
+        #[arg(long, value_enum, default_value = "rapier")]
+        world: World,
+    },
+    /// Seeded random steering sessions in the Rapier world, counting falls.
+    Soak {
+        /// Number of sessions (seeds `seed`, `seed + 1`, ...).
+        #[arg(long, default_value_t = 200)]
+        sessions: usize,
+        /// Simulated time of a session (s).
+        #[arg(long, default_value_t = 60.0)]
+        duration: f64,
+        /// Seed of the first session.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads (default: the number of cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No shoves on the base (steering only).
+        #[arg(long)]
+        no_pushes: bool,
+        #[command(flatten)]
+        robot: RobotArgs,
     },
     /// Re-run a logged run from its inputs and stored config; check every state bit for bit.
     Replay {
@@ -132,12 +161,23 @@ fn progress_bar(label: &str) -> ProgressBar {
 
 type CliResult<T> = Result<T, Box<dyn std::error::Error>>;
 
-fn run_one(config: Config, scenario: &Scenario, log: Option<&Path>) -> CliResult<Summary> {
-    let bar = progress_bar(&scenario.name);
+fn run_one(
+    config: Config,
+    scenario: &Scenario,
+    log: Option<&Path>,
+    world: World,
+    bar: ProgressBar,
+) -> CliResult<Summary> {
     let set = |f: f64| bar.set_position((f * 1000.0) as u64);
-    let (summary, _) = match log {
-        None => run_kinematic(config, scenario, set)?,
-        Some(path) => run_kinematic_logged(config, scenario, path, LogSettings::default(), set)?,
+    let summary = match (world, log) {
+        (World::Kinematic, None) => run_kinematic(config, scenario, set)?.0,
+        (World::Kinematic, Some(path)) => {
+            run_kinematic_logged(config, scenario, path, LogSettings::default(), set)?.0
+        }
+        (World::Rapier, None) => run_rapier(config, scenario, set)?.0,
+        (World::Rapier, Some(path)) => {
+            run_rapier_logged(config, scenario, path, LogSettings::default(), set)?.0
+        }
     };
     bar.finish_and_clear();
     Ok(summary)
@@ -145,7 +185,7 @@ fn run_one(config: Config, scenario: &Scenario, log: Option<&Path>) -> CliResult
 
 fn table(rows: &[Summary]) {
     println!(
-        "{:<20} {:>7} {:>6} {:>9} {:>9} {:>9} {:>11} {:>6} {:>5}",
+        "{:<20} {:>7} {:>6} {:>9} {:>9} {:>9} {:>11} {:>11} {:>6} {:>5} {:>7}",
         "scenario",
         "time s",
         "steps",
@@ -153,12 +193,20 @@ fn table(rows: &[Summary]) {
         "walked m",
         "CoM drop",
         "ZMP margin",
+        "CoP margin",
         "limits",
-        "fell"
+        "fell",
+        "object"
     );
     for s in rows {
+        let cop = s.min_cop_margin_m.map_or("-".to_string(), |m| format!("{m:.3}"));
+        let object = match s.object_visible {
+            Some(true) => "seen",
+            Some(false) => "hidden",
+            None => "-",
+        };
         println!(
-            "{:<20} {:>7.1} {:>6} {:>9.1} {:>9.3} {:>9.3} {:>11.3} {:>6} {:>5}",
+            "{:<20} {:>7.1} {:>6} {:>9.1} {:>9.3} {:>9.3} {:>11.3} {:>11} {:>6} {:>5} {:>7}",
             s.scenario,
             s.duration_s,
             s.steps,
@@ -166,28 +214,58 @@ fn table(rows: &[Summary]) {
             s.base_displacement_m,
             s.com_height_drop_m,
             s.min_zmp_margin_m,
+            cop,
             s.joint_limit_violations,
-            if s.fell { "yes" } else { "no" }
+            if s.fell { "yes" } else { "no" },
+            object
         );
     }
 }
 
-fn demo(out: &Path) -> CliResult<()> {
-    println!(
-        "headsteer demo: the three scenarios of Sreenivasa et al. (IROS 2009), kinematic world\n"
-    );
-    let mut rows = Vec::new();
+fn demo(out: &Path, world: World) -> CliResult<()> {
+    let name = match world {
+        World::Kinematic => "kinematic world",
+        World::Rapier => "Rapier world",
+    };
+    println!("headsteer demo: the three scenarios of Sreenivasa et al. (IROS 2009), {name}\n");
     let mut logs = Vec::new();
+    let mut jobs = Vec::new();
     for name in Scenario::names() {
-        let scenario = Scenario::builtin(name)?;
         let log = out.join(format!("{name}.mcap"));
-        rows.push(run_one(Config::builtin()?, &scenario, Some(&log))?);
+        jobs.push((Scenario::builtin(name)?, Config::builtin()?, log.clone()));
         logs.push((name, log));
     }
+    // The scenarios are independent: one thread each (the cores share them).
+    let bars = MultiProgress::new();
+    let rows: Vec<Result<Summary, String>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = jobs
+            .into_iter()
+            .map(|(scenario, config, log)| {
+                let bar = match progress_bar(&scenario.name) {
+                    b if b.is_hidden() => b,
+                    b => bars.add(b),
+                };
+                scope.spawn(move || {
+                    run_one(config, &scenario, Some(&log), world, bar).map_err(|e| e.to_string())
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_else(|_| Err("a demo thread panicked".to_string())))
+            .collect()
+    });
+    let rows = rows.into_iter().collect::<Result<Vec<Summary>, String>>()?;
     table(&rows);
     println!(
         "\npass marks: turn 360° ± 10° in ≤ 11 steps; walk ≥ 1.5 m and turn 180° ± 20°; CoM drop ≥ 0.12 m"
     );
+    if world == World::Rapier {
+        println!(
+            "Rapier world: no fall, measured CoP ≥ 1 cm inside the support polygon at every tick; \
+             the objects behind the screen and under the table seen by the head camera"
+        );
+    }
     let figures = out.join("figures");
     let mut drawn = 0;
     for (name, log) in &logs {
@@ -201,9 +279,82 @@ fn demo(out: &Path) -> CliResult<()> {
         }
     }
     let files: Vec<String> = logs.iter().map(|(_, l)| l.display().to_string()).collect();
-    println!("\nlogs (open in Foxglove; check with `headsteer replay FILE`): {}", files.join(", "));
+    let check = match world {
+        World::Kinematic => "; check with `headsteer replay FILE`",
+        World::Rapier => "",
+    };
+    println!("\nlogs (open in Foxglove{check}): {}", files.join(", "));
     if drawn > 0 {
         println!("figures ({drawn} files, PNG and SVG): {}/<scenario>/", figures.display());
+    }
+    Ok(())
+}
+
+fn soak_command(
+    config: Config,
+    sessions: usize,
+    duration: f64,
+    first_seed: u64,
+    threads: Option<usize>,
+    pushes: bool,
+) -> CliResult<()> {
+    if sessions == 0 || !(duration > 0.0 && duration <= 3600.0) {
+        return Err("soak needs --sessions >= 1 and --duration in (0, 3600] s".into());
+    }
+    let threads = threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get()))
+        .max(1);
+    let settings = SimulationSettings::for_config(&config)?;
+    println!(
+        "headsteer soak: {sessions} sessions of {duration} s of random steering{} in the Rapier world, {threads} threads",
+        if pushes { " and shoves" } else { "" }
+    );
+    // Wall time is measured around the sessions, never inside the control loop.
+    let start = std::time::Instant::now();
+    let plan = soak::SoakSettings::default()
+        .first_seed(first_seed)
+        .sessions(sessions)
+        .duration(duration)
+        .pushes(pushes)
+        .threads(threads);
+    let reports = soak::run_soak(&config, &settings, &plan, |r| {
+        let outcome = match (&r.fall_time_s, &r.fall) {
+            (Some(t), Some(why)) => format!("FELL at {t:.3} s: {why}"),
+            _ => "no fall".to_string(),
+        };
+        println!(
+            "seed {:>6}: {:5.1} s, {:>3} steps, {:>2} shoves, min CoP margin {:6.3} m at {:5.1} s, max tilt {:4.1}°, {outcome}",
+            r.seed,
+            r.duration_s,
+            r.steps,
+            r.pushes,
+            r.min_cop_margin_m,
+            r.min_cop_margin_time_s,
+            r.max_tilt_rad.to_degrees()
+        );
+    })?;
+    let wall = start.elapsed().as_secs_f64();
+    let s = soak::SoakSummary::of(&reports);
+    println!(
+        "\n{} sessions, {:.0} s simulated: {} falls; worst CoP margin {:.4} m (seed {}); {} steps, {} shoves, {} recoveries; max tilt {:.1}°; {} ticks with no foot down",
+        s.sessions,
+        s.simulated_s,
+        s.falls,
+        s.worst_cop_margin.0,
+        s.worst_cop_margin.1,
+        s.steps,
+        s.pushes,
+        s.recoveries,
+        s.max_tilt_rad.to_degrees(),
+        s.airborne_ticks
+    );
+    println!(
+        "wall time {wall:.1} s on {threads} threads: {:.2}x real time in all, {:.2}x per thread",
+        s.simulated_s / wall,
+        s.simulated_s / wall / threads as f64
+    );
+    if s.falls > 0 {
+        return Err(format!("{} of {} sessions fell", s.falls, s.sessions).into());
     }
     Ok(())
 }
@@ -232,8 +383,13 @@ fn model_summary(config: &Config) -> Result<(), ControllerError> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result: CliResult<()> = match cli.command {
-        None => demo(Path::new("out")),
-        Some(Cmd::Demo { out }) => demo(&out),
+        None => demo(Path::new("out"), World::Rapier),
+        Some(Cmd::Demo { out, world }) => demo(&out, world),
+        Some(Cmd::Soak { sessions, duration, seed, threads, no_pushes, robot }) => {
+            load_config(&robot)
+                .map_err(Into::into)
+                .and_then(|c| soak_command(c, sessions, duration, seed, threads, !no_pushes))
+        }
         Some(Cmd::Replay { file }) => {
             replay::replay_file(&file).map(|r| println!("{r}")).map_err(Into::into)
         }
@@ -256,10 +412,11 @@ fn main() -> ExitCode {
         Some(Cmd::Model { robot }) => {
             load_config(&robot).and_then(|c| model_summary(&c)).map_err(Into::into)
         }
-        Some(Cmd::Run { scenario, world: World::Kinematic, robot, json, log }) => {
+        Some(Cmd::Run { scenario, world, robot, json, log }) => {
             load_config(&robot).map_err(Into::into).and_then(|config| {
                 let scenario = load_scenario(&scenario)?;
-                let summary = run_one(config, &scenario, log.as_deref())?;
+                let bar = progress_bar(&scenario.name);
+                let summary = run_one(config, &scenario, log.as_deref(), world, bar)?;
                 if json {
                     let text = serde_json::to_string(&summary)
                         .map_err(|e| ControllerError::Scenario(e.to_string()))?;

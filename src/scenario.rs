@@ -161,8 +161,24 @@ pub struct Summary {
     pub feet_collisions: usize,
     /// Largest displacement of a supporting foot between two ticks (m).
     pub max_support_slip_m: f64,
-    /// Whether the robot fell (kinematic world: the ZMP left the support polygon).
+    /// Whether the robot fell (kinematic world: the ZMP left the support polygon; Rapier
+    /// world: the world detected a fall).
     pub fell: bool,
+    /// When the world detected the fall (s); `None` without a fall or in the kinematic world.
+    pub fall_time_s: Option<f64>,
+    /// Smallest distance of the measured centre of pressure inside the support polygon of the
+    /// feet in contact over the run, at every control tick (m; negative if it ever left it,
+    /// or no foot was on the ground). `None` in the kinematic world (nothing is measured).
+    pub min_cop_margin_m: Option<f64>,
+    /// When the smallest CoP margin occurred (s); `None` in the kinematic world.
+    pub min_cop_margin_time_s: Option<f64>,
+    /// Whether the scenario's object became visible to the head camera at some tick (Rapier
+    /// world, in a scene with an object); `None` otherwise.
+    pub object_visible: Option<bool>,
+    /// Whether the object was already visible at the start; `None` as for `object_visible`.
+    pub object_visible_at_start: Option<bool>,
+    /// When the object was first seen (s); `None` if never (or not tracked).
+    pub object_first_seen_s: Option<f64>,
     /// Refused commands.
     pub refused_commands: u64,
     /// Ticks whose IK or stepper failed (configuration kept).
@@ -178,6 +194,9 @@ pub struct Recorder {
     limits: Vec<(f64, f64)>,
     sole: (f64, f64),
     start_base: nalgebra::Vector2<f64>,
+    /// Kinematic world: a fall is the ZMP leaving the support polygon. Otherwise the world
+    /// reports falls through [`Recorder::visit_measured`].
+    kinematic: bool,
 }
 
 impl Recorder {
@@ -204,6 +223,12 @@ impl Recorder {
                 feet_collisions: 0,
                 max_support_slip_m: 0.0,
                 fell: false,
+                fall_time_s: None,
+                min_cop_margin_m: None,
+                min_cop_margin_time_s: None,
+                object_visible: None,
+                object_visible_at_start: None,
+                object_first_seen_s: None,
                 refused_commands: 0,
                 failures: 0,
             },
@@ -212,6 +237,33 @@ impl Recorder {
             limits: model.joints().iter().map(|j| (j.limits.lower, j.limits.upper)).collect(),
             sole: (feet.length, feet.width),
             start_base: s.base.translation.vector.xy(),
+            kinematic: world == "kinematic",
+        }
+    }
+
+    /// Takes what a simulated world measured at one control tick (after [`Recorder::visit`]
+    /// of the same tick, or at the start): the signed distance of the measured CoP inside the
+    /// support polygon of the feet in contact (m), and the time of the world's fall, if any.
+    pub fn visit_measured(&mut self, time: f64, cop_margin: f64, fall_time: Option<f64>) {
+        let m = &mut self.summary;
+        if m.min_cop_margin_m.is_none_or(|worst| cop_margin < worst) {
+            m.min_cop_margin_m = Some(cop_margin);
+            m.min_cop_margin_time_s = Some(time);
+        }
+        if let Some(t) = fall_time {
+            m.fell = true;
+            m.fall_time_s.get_or_insert(t);
+        }
+    }
+
+    /// Takes whether the scenario's object is in the head camera's view at one control tick
+    /// (the first call is the start).
+    pub fn visit_visibility(&mut self, time: f64, visible: bool) {
+        let m = &mut self.summary;
+        m.object_visible_at_start.get_or_insert(visible);
+        m.object_visible = Some(m.object_visible.unwrap_or(false) || visible);
+        if visible && m.object_first_seen_s.is_none() {
+            m.object_first_seen_s = Some(time);
         }
     }
 
@@ -254,7 +306,9 @@ impl Recorder {
             m.min_zmp_margin_m = margin;
             m.min_zmp_margin_time_s = s.time;
         }
-        m.fell |= margin < 0.0;
+        if self.kinematic {
+            m.fell |= margin < 0.0;
+        }
         if s.q.iter().zip(&self.limits).any(|(q, (lo, hi))| q < lo || q > hi) {
             m.joint_limit_violations += 1;
         }

@@ -57,14 +57,23 @@ impl Scene {
         self.props.iter().find(|p| p.name == name)
     }
 
-    /// Paper scenario "find the hidden object": a screen 1.75 m ahead of the origin, 1.2 m
-    /// wide and 1.8 m tall (above the robot's 1.51 m), and a 0.2 m cube, `"object"`, on the
-    /// floor 0.5 m behind it. From the half-sitting head camera at the origin the screen hides
-    /// the object; the robot has to walk around the screen (or past it and turn) to see it.
+    /// Paper scenario "find the hidden object" (Sreenivasa et al. 2009, Sec. VI-B: walk, then
+    /// turn around to look behind a screen): a screen 1.2 m wide and 1.8 m tall (above the
+    /// robot's 1.51 m) stands beside the start, along the walking direction, 0.5 m to the
+    /// left of the origin (x from −0.5 to 0.7 m); a 0.2 m cube, `"object"`, sits on a 0.9 m
+    /// stand behind it (centre (0.3, 0.8, 1.0) m). From the start the screen hides it (even a
+    /// camera looking straight at it); after walking about 1.7 m ahead and turning around,
+    /// the robot looks back past the end of the screen and sees it (about 1.5 m away, 30° to
+    /// the right of straight back). The geometry was checked against the head camera's path
+    /// in the `find-hidden-object` scenario (see the root package's `docs/rapier.md`).
     pub fn hidden_object() -> Scene {
+        let (x, y, z) = (0.3, 0.8, 1.0);
+        let half = 0.1;
+        let stand = (z - half) / 2.0;
         Scene::builder()
-            .prop("screen", PropKind::Screen, Vector3::new(0.025, 0.6, 0.9), at(1.75, 0.0, 0.9))
-            .prop("object", PropKind::Target, Vector3::new(0.1, 0.1, 0.1), at(2.25, 0.0, 0.1))
+            .prop("screen", PropKind::Screen, Vector3::new(0.6, 0.025, 0.9), at(0.1, 0.5, 0.9))
+            .prop("object", PropKind::Target, Vector3::new(half, half, half), at(x, y, z))
+            .prop("stand", PropKind::Obstacle, Vector3::new(0.05, 0.05, stand), at(x, y, stand))
             .build()
             .expect("preset scene is valid")
     }

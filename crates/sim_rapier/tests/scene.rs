@@ -47,6 +47,19 @@ fn the_screen_hides_the_object_until_the_robot_walks_around_it() {
     let wide = 100f64.to_radians();
     assert!(w2.is_visible(&head, wide, wide, 10.0, "object").unwrap());
     assert!(!w.is_visible(&head, wide, wide, 10.0, "object").unwrap());
+    // In the preset, a camera at the start looking straight at the object sees only the
+    // screen; without the screen it sees the object.
+    let only_object = Scene::builder()
+        .prop(
+            "object",
+            PropKind::Target,
+            Vector3::new(0.1, 0.1, 0.1),
+            w.scene().prop("object").unwrap().pose,
+        )
+        .build()
+        .unwrap();
+    let w3 = world(SimSettings::default(), &only_object);
+    assert!(w3.is_visible(&look_at(eye, object), H_FOV, V_FOV, 10.0, "object").unwrap());
 }
 
 #[test]
