@@ -13,7 +13,7 @@ use crate::errors;
 /// Names of the stepping phases, indexed by the codes of ``Controller.run``'s ``phase``.
 pub const PHASES: [&str; 5] = ["steering", "stopping", "straightening", "stepping", "recovering"];
 
-fn phase_code(p: Phase) -> usize {
+pub fn phase_code(p: Phase) -> usize {
     match p {
         Phase::Steering => 0,
         Phase::Stopping => 1,

@@ -6,7 +6,9 @@
 //!  ├─ ConfigError    robot config (TOML) problems, ModelError::Config, invalid IK settings
 //!  ├─ SolverError    wbik::ik::IkError (QP failure, non-finite solution, invalid task)
 //!  ├─ FilterError    jerk_filter::FilterError
-//!  └─ PreviewError   zmp_preview::PreviewError
+//!  ├─ PreviewError   zmp_preview::PreviewError
+//!  ├─ ScenarioError  an unknown scenario or a bad script
+//!  └─ SimulationError the Rapier world refused a step (sim_rapier::SimError at run time)
 //! ```
 //!
 //! Wrong array types and shapes are refused before Rust sees them, with `TypeError` and
@@ -62,6 +64,14 @@ create_exception!(
     "An unknown scenario, or a script that is not rows of `t, x, y, z, roll, pitch, yaw`."
 );
 
+create_exception!(
+    headsteer,
+    SimulationError,
+    HeadsteerError,
+    "The Rapier world refused a step (e.g. a non-finite joint command); the world was left as \
+     it was before that step."
+);
+
 /// Registers the exception classes on the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -72,6 +82,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FilterError", py.get_type::<FilterError>())?;
     m.add("PreviewError", py.get_type::<PreviewError>())?;
     m.add("ScenarioError", py.get_type::<ScenarioError>())?;
+    m.add("SimulationError", py.get_type::<SimulationError>())?;
     Ok(())
 }
 
@@ -108,6 +119,16 @@ pub fn filter(e: jerk_filter::FilterError) -> PyErr {
 /// A problem without a more specific class (e.g. an unreadable log file).
 pub fn headsteer_error(msg: String) -> PyErr {
     HeadsteerError::new_err(msg)
+}
+
+/// A model problem described in words.
+pub fn model_message(msg: &str) -> PyErr {
+    ModelError::new_err(msg.to_string())
+}
+
+/// A run-time error of the simulated world.
+pub fn simulation(msg: String) -> PyErr {
+    SimulationError::new_err(msg)
 }
 
 /// A config problem described in words.

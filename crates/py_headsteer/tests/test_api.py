@@ -10,7 +10,7 @@ import pytest
 import headsteer as hs
 from headsteer import _headsteer
 
-CLASSES = ["RobotModel", "MinJerkFilter", "PreviewController", "WholeBodyIk", "Controller"]
+CLASSES = ["RobotModel", "MinJerkFilter", "PreviewController", "WholeBodyIk", "Controller", "Simulation"]
 ERRORS = [
     "HeadsteerError",
     "ModelError",
@@ -19,6 +19,7 @@ ERRORS = [
     "FilterError",
     "PreviewError",
     "ScenarioError",
+    "SimulationError",
 ]
 STUB = Path(_headsteer.__file__).with_name("_headsteer.pyi")
 

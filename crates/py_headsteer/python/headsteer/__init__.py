@@ -2,10 +2,10 @@
 
 The Rust core as numpy-friendly Python classes: ``RobotModel`` (URDF model, kinematics),
 ``MinJerkFilter`` (the 6D input filter), ``PreviewController`` (Kajita ZMP preview control),
-``WholeBodyIk`` (the paper's strict-priority IK) and ``Controller`` (the composed controller;
+``WholeBodyIk`` (the paper's strict-priority IK), ``Controller`` (the composed controller;
 ``scenario(name)`` gives the paper's scripted inputs, ``read_log(path)`` reads a run's
-MCAP log). Units SI (m, kg, s, rad); world z up,
-x forward. Errors derive from ``HeadsteerError``.
+MCAP log) and ``Simulation`` (the controller driving a Rapier-simulated robot). Units SI
+(m, kg, s, rad); world z up, x forward. Errors derive from ``HeadsteerError``.
 """
 
 from ._headsteer import (
@@ -19,6 +19,8 @@ from ._headsteer import (
     PreviewError,
     RobotModel,
     ScenarioError,
+    Simulation,
+    SimulationError,
     SolverError,
     WholeBodyIk,
     __version__,
@@ -41,6 +43,8 @@ __all__ = [
     "PreviewError",
     "RobotModel",
     "ScenarioError",
+    "Simulation",
+    "SimulationError",
     "SolverError",
     "WholeBodyIK",
     "WholeBodyIk",

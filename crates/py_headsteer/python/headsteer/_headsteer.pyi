@@ -217,6 +217,9 @@ class WholeBodyIk:
 
 class ScenarioError(HeadsteerError): ...
 
+class SimulationError(HeadsteerError):
+    """The Rapier world refused a step (e.g. a non-finite joint command)."""
+
 class TickState(TypedDict):
     t: float
     q: F64
@@ -256,6 +259,73 @@ class Controller:
     def run(self, commands: ArrayIn, log: str | None = None, name: str = "python") -> RunResult:
         """A (T, 6) array of commands, optionally recorded to an MCAP file; releases the GIL."""
     def state(self) -> TickState: ...
+
+class SimRun(TypedDict):
+    """``Simulation.run``'s result: T rows, values at the end of each 5 ms tick, world frame."""
+
+    t: F64  # (T,) s
+    command: F64  # (T, 6) the commands as given
+    q: F64  # (T, nq) measured joint positions, rad
+    q_command: F64  # (T, nq) joint positions sent to the world (controller + stabilizer), rad
+    base: F64  # (T, 4, 4) measured base pose
+    com: F64  # (T, 3) measured centre of mass (the simulated bodies), m
+    com_planned: F64  # (T, 3) the controller's CoM, m
+    zmp_planned: F64  # (T, 2) the controller's cart-table ZMP, m
+    cop: F64  # (T, 2) measured CoP of both feet, m; NaN with no foot down
+    cop_left: F64  # (T, 2) m; NaN off the ground
+    cop_right: F64  # (T, 2) m; NaN off the ground
+    force_left: F64  # (T, 3) ground reaction force on the left foot, N, z up
+    force_right: F64  # (T, 3) N
+    contact: npt.NDArray[np.bool_]  # (T, 2) left, right
+    cop_margin: F64  # (T,) m inside the support polygon (negative outside, -inf no contact)
+    object_visible: npt.NDArray[np.bool_]  # (T,) only when the scene has an "object"
+    steps: npt.NDArray[np.int64]  # (T,)
+    phase: npt.NDArray[np.int64]  # (T,) codes into phase_names
+    phase_names: list[str]
+    refused: npt.NDArray[np.bool_]  # (T,) the controller refused the tick's command
+    fallen: npt.NDArray[np.bool_]  # (T,) a fall detected at or before the tick
+    fell: bool  # the first fall, in this run or an earlier one
+    fall_time: float | None  # s
+    fall_reason: str | None
+
+class Simulation:
+    """The controller in the loop with a Rapier multibody humanoid built from the same URDF.
+
+    ``model``/``config`` as in ``Controller`` (URDF path, robot TOML path; neither: the
+    built-in robot). ``scene``: ``None``/``"empty"``, ``"hidden-object"``, ``"under-table"``,
+    or a built-in scenario's name (its scene). Units SI (m, N, s, rad), world z up, x forward.
+    Deterministic: the same commands give bit-identical arrays.
+    """
+
+    def __init__(
+        self, model: str | None = None, config: str | None = None, scene: str | None = None
+    ) -> None: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def dt(self) -> float:
+        """Control period of one tick, s (0.005)."""
+    @property
+    def scene(self) -> str: ...
+    @property
+    def props(self) -> list[str]: ...
+    @property
+    def target(self) -> str | None:
+        """The prop whose visibility is tracked (``"object"``), if the scene has one."""
+    @property
+    def time(self) -> float:
+        """Simulated time, s."""
+    @property
+    def total_mass(self) -> float:
+        """Mass of the simulated robot, kg."""
+    @property
+    def fall(self) -> tuple[float, str] | None:
+        """The first fall detected: (time s, reason), or None."""
+    def run(self, commands: ArrayIn, log: str | None = None, name: str = "python") -> SimRun:
+        """A (T, 6) array of commands, one per 5 ms tick, continuing from the last call;
+        optionally recorded to an MCAP file (with ``sim`` measurements); releases the GIL."""
+    def tick(self, command: ArrayIn) -> dict[str, object]:
+        """One 5 ms tick on a (6,) command: ``run``'s dict for that tick, without the T axis."""
 
 def scenario(name: str) -> F64:
     """(T, 6) commands of a built-in scenario or a script file, one row per 5 ms."""
