@@ -3,12 +3,12 @@
 //! on the ground at every tick, the kinematic world's pass marks, the object seen by the head
 //! camera), the stabilizer against open loop, joints sent by name, determinism, bad input.
 
-use headsteer::sim_rapier::{Scene, SimError};
+use headsteer::sim_rapier::{Scene, SimError, look_at};
 use headsteer::{
     Command, Config, Scenario, Simulation, SimulationError, SimulationSettings, StabilizerSettings,
     Summary, Trajectory, run_rapier, run_rapier_with,
 };
-use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::Point3;
 
 /// The CoP stays at least this far inside the support polygon at every tick (m): 1 cm of a
 /// 14 cm wide sole; a CoP on the edge means the foot is tipping.
@@ -50,15 +50,6 @@ fn turn_on_spot() {
     assert!(s.steps <= 11, "{} steps (HRP-2 needed 11)", s.steps);
     assert!(s.base_displacement_m < 0.25, "on the spot: moved {} m", s.base_displacement_m);
     assert_eq!(s.object_visible, None, "no object in this scene");
-}
-
-/// A camera at `eye` looking at `target` (x forward, y left, z up).
-fn look_at(eye: Point3<f64>, target: Point3<f64>) -> Isometry3<f64> {
-    let x = (target - eye).normalize();
-    let y = Vector3::z().cross(&x).normalize();
-    let z = x.cross(&y);
-    let r = Rotation3::from_basis_unchecked(&[x, y, z]);
-    Isometry3::from_parts(Translation3::from(eye.coords), UnitQuaternion::from_rotation_matrix(&r))
 }
 
 #[test]

@@ -57,4 +57,4 @@ pub use error::SimError;
 pub use measurement::{Fall, FallReason, FootContact, LEFT, Measurement, RIGHT};
 pub use scene::{Prop, PropKind, Scene, SceneBuilder};
 pub use settings::{GainRule, Gains, SimSettings, SimSettingsBuilder};
-pub use world::{Urdf, World};
+pub use world::{Urdf, World, look_at};

@@ -552,3 +552,14 @@ fn integration_parameters(s: &SimSettings) -> IntegrationParameters {
         ..IntegrationParameters::default()
     }
 }
+
+/// The pose of a camera at `eye` looking at `target`, in the convention of
+/// [`World::is_visible`]: x along the line of sight, y left (horizontal), z up. Looking
+/// straight up or down, y is the world's y axis.
+pub fn look_at(eye: Point3<f64>, target: Point3<f64>) -> Isometry3<f64> {
+    let x = (target - eye).try_normalize(1e-12).unwrap_or_else(Vector3::x);
+    let y = Vector3::z().cross(&x).try_normalize(1e-9).unwrap_or_else(Vector3::y);
+    let z = x.cross(&y);
+    let r = nalgebra::Rotation3::from_basis_unchecked(&[x, y, z]);
+    Isometry3::from_parts(eye.coords.into(), nalgebra::UnitQuaternion::from_rotation_matrix(&r))
+}

@@ -3,17 +3,8 @@
 mod common;
 
 use common::world;
-use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
-use sim_rapier::{PropKind, Scene, SimSettings};
-
-/// A camera at `eye` looking at `target` (x forward, y left, z up).
-fn look_at(eye: Point3<f64>, target: Point3<f64>) -> Isometry3<f64> {
-    let x = (target - eye).normalize();
-    let y = Vector3::z().cross(&x).normalize();
-    let z = x.cross(&y);
-    let r = Rotation3::from_basis_unchecked(&[x, y, z]);
-    Isometry3::from_parts(Translation3::from(eye.coords), UnitQuaternion::from_rotation_matrix(&r))
-}
+use nalgebra::{Isometry3, Point3, Vector3};
+use sim_rapier::{PropKind, Scene, SimSettings, look_at};
 
 const H_FOV: f64 = 60.0 * std::f64::consts::PI / 180.0;
 const V_FOV: f64 = 45.0 * std::f64::consts::PI / 180.0;
