@@ -25,7 +25,8 @@ pub use log::{LogError, LogSettings, Logger, RunInfo, SimSample};
 pub use scenario::{Recorder, Scenario, Summary};
 pub use sim::{
     Camera, Observation, Simulation, SimulationError, SimulationSettings, StabilizerSettings,
-    Trajectory, run_rapier, run_rapier_logged, run_rapier_with, scenario_scene, scene_by_name,
+    Trajectory, run_rapier, run_rapier_logged, run_rapier_with, scenario_scene,
+    scenario_scene_name, scene_by_name,
 };
 
 pub use jerk_filter;

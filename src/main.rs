@@ -7,7 +7,8 @@
 //!   [--json] [--log FILE.mcap]`
 //! - `headsteer soak [--sessions N] [--duration S] [--seed K] [--threads T] [--no-pushes]`:
 //!   seeded random steering sessions in the Rapier world; falls, worst CoP margin, time.
-//! - `headsteer replay FILE.mcap`: re-runs a logged run and checks every state bit for bit.
+//! - `headsteer replay FILE.mcap`: re-runs a logged run (kinematic or Rapier world) and checks
+//!   every state bit for bit.
 //! - `headsteer plot FILE.mcap --out DIR`: the paper's figures of a logged run, PNG and SVG.
 //! - `headsteer scenarios`: the built-in scenarios.
 //! - `headsteer model [--model URDF --config TOML]`: the robot's summary.
@@ -279,11 +280,7 @@ fn demo(out: &Path, world: World) -> CliResult<()> {
         }
     }
     let files: Vec<String> = logs.iter().map(|(_, l)| l.display().to_string()).collect();
-    let check = match world {
-        World::Kinematic => "; check with `headsteer replay FILE`",
-        World::Rapier => "",
-    };
-    println!("\nlogs (open in Foxglove{check}): {}", files.join(", "));
+    println!("\nlogs (open in Foxglove; check with `headsteer replay FILE`): {}", files.join(", "));
     if drawn > 0 {
         println!("figures ({drawn} files, PNG and SVG): {}/<scenario>/", figures.display());
     }

@@ -1,9 +1,13 @@
-//! Deterministic replay: re-run the controller from a log's `/input/raw` and the config stored
-//! in the log, and check that every state it produces is bit-identical to the logged one.
+//! Deterministic replay: re-run the controller (and, for a run recorded in the Rapier world,
+//! the simulation) from a log's `/input/raw` and the config stored in the log, and check that
+//! every state it produces is bit-identical to the logged one.
 //!
 //! Compared, tick by tick: `/controller/state` (including tick 0, which checks that the stored
-//! config rebuilds the same robot), `/input/filtered` and `/controller/footsteps`. Floats are
-//! compared by their bits (the log stores them with shortest round-trip formatting). The
+//! config rebuilds the same robot), `/input/filtered`, `/controller/footsteps` and, in the
+//! Rapier world, `/sim/measured`. A Rapier run's world is rebuilt from the stored robot config
+//! (its `[simulation]` section, [`SimulationSettings::for_config`]) and the stored scene (the
+//! metadata's `scene`; logs without one get their scenario's, [`scenario_scene_name`]). Floats
+//! are compared by their bits (the log stores them with shortest round-trip formatting). The
 //! visual channels (`/tf`, `/scene`) derive from these and are not compared.
 
 use std::fmt;
@@ -12,19 +16,24 @@ use std::path::Path;
 use serde::Serialize;
 use serde_json::Value;
 
+use crate::command::Command;
 use crate::controller::Controller;
 use crate::log::{
-    ControllerStateMsg, FootstepMsg, FootstepsMsg, InputMsg, LogError, LogFile, Time,
+    ControllerStateMsg, FootstepMsg, FootstepsMsg, InputMsg, LogError, LogFile, SimMeasuredMsg,
+    SimSample, Time,
 };
 use crate::log::{nanos, topics};
+use crate::sim::{self, Simulation, SimulationError, SimulationSettings, scenario_scene_name};
 
 /// A successful replay.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReplayReport {
     /// Scenario name.
     pub scenario: String,
-    /// World the run was recorded in.
+    /// World the run was recorded in (and replayed in).
     pub world: String,
+    /// The Rapier world's scene the run was replayed in; `None` in the kinematic world.
+    pub scene: Option<String>,
     /// Control ticks replayed.
     pub ticks: usize,
     /// Simulated duration (s).
@@ -35,9 +44,11 @@ pub struct ReplayReport {
 
 impl fmt::Display for ReplayReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let scene = self.scene.as_ref().map_or(String::new(), |s| format!(", scene {s}"));
+        let what = if self.scene.is_some() { "state and measurement" } else { "state" };
         write!(
             f,
-            "replay OK: {} ({} world), {} ticks, {:.3} s, {} steps: every state identical to the log",
+            "replay OK: {} ({} world{scene}), {} ticks, {:.3} s, {} steps: every {what} identical to the log",
             self.scenario, self.world, self.ticks, self.duration_s, self.steps
         )
     }
@@ -49,9 +60,19 @@ pub enum ReplayError {
     /// The log could not be read, or its config does not build a controller.
     #[error(transparent)]
     Log(#[from] LogError),
+    /// The stored config or scene does not build the Rapier world, or the world failed.
+    #[error(transparent)]
+    Simulation(#[from] SimulationError),
     /// The log was recorded in a world this version cannot replay.
-    #[error("cannot replay a run of the '{0}' world (this version replays the kinematic world)")]
+    #[error(
+        "cannot replay a run of the '{0}' world (this version replays the kinematic and rapier worlds)"
+    )]
     Unsupported(String),
+    /// The log does not start at the start of a run (its tick 0 is later than t = 0).
+    #[error(
+        "the log starts at t = {0:.3} s, not at the start of a run: replay needs a run logged from its start"
+    )]
+    NotFromStart(f64),
     /// The replay produced another value than the log.
     #[error(
         "replay differs at tick {tick} (t = {time:.3} s): {topic} {field} is {logged} in the log, {replayed} in the replay"
@@ -72,6 +93,35 @@ pub enum ReplayError {
     },
 }
 
+/// What re-runs the log: the controller alone, or the controller driving the Rapier world.
+enum Runner {
+    Kinematic(Box<Controller>),
+    Rapier(Box<Simulation>),
+}
+
+impl Runner {
+    fn controller(&self) -> &Controller {
+        match self {
+            Runner::Kinematic(c) => c,
+            Runner::Rapier(s) => s.controller(),
+        }
+    }
+
+    /// One tick; the world's measurement after it, in the Rapier world.
+    fn tick(&mut self, command: &Command) -> Result<Option<SimSample>, ReplayError> {
+        match self {
+            Runner::Kinematic(c) => {
+                c.tick(command);
+                Ok(None)
+            }
+            Runner::Rapier(s) => {
+                s.tick(command)?;
+                Ok(Some(s.sim_sample()))
+            }
+        }
+    }
+}
+
 /// Replays a log file.
 pub fn replay_file(path: impl AsRef<Path>) -> Result<ReplayReport, ReplayError> {
     replay(&LogFile::read(path)?)
@@ -79,37 +129,62 @@ pub fn replay_file(path: impl AsRef<Path>) -> Result<ReplayReport, ReplayError> 
 
 /// Replays a log read back.
 pub fn replay(log: &LogFile) -> Result<ReplayReport, ReplayError> {
-    if log.meta.world != "kinematic" {
-        return Err(ReplayError::Unsupported(log.meta.world.clone()));
-    }
     let config = log.meta.config()?;
-    let mut ctl = Controller::new(config).map_err(LogError::from)?;
+    let (mut runner, scene) = match log.meta.world.as_str() {
+        "kinematic" => {
+            let ctl = Controller::new(config).map_err(LogError::from)?;
+            (Runner::Kinematic(Box::new(ctl)), None)
+        }
+        sim::WORLD => {
+            if log.sim.len() != log.ticks() {
+                return Err(LogError::MissingChannel(topics::SIM_MEASURED.into()).into());
+            }
+            let name = match &log.meta.scene {
+                Some(s) => s.clone(),
+                None => scenario_scene_name(&log.meta.scenario).to_string(),
+            };
+            let settings = SimulationSettings::for_config(&config)?;
+            let sim = Simulation::new(config, settings, &sim::scene_by_name(&name)?)?;
+            (Runner::Rapier(Box::new(sim)), Some(name))
+        }
+        other => return Err(ReplayError::Unsupported(other.to_string())),
+    };
+    if log.states[0].time != 0.0 {
+        return Err(ReplayError::NotFromStart(log.states[0].time));
+    }
     let names = &log.meta.joint_names;
-    let dt = ctl.config().controller.dt;
+    let dt = runner.controller().config().controller.dt;
 
-    compare(0, 0.0, topics::CONTROLLER_STATE, &log.states[0], &state_msg(0, &ctl), names)?;
+    let ctl = runner.controller();
+    compare(0, 0.0, topics::CONTROLLER_STATE, &log.states[0], &state_msg(0, ctl), names)?;
     let mut footsteps = log.footsteps.iter().peekable();
     let mut seen = (ctl.planned_footsteps().len(), ctl.executed_footsteps().len());
-    footstep_check(0, 0.0, Some(footsteps_msg(0, 0, &ctl)), &mut footsteps)?;
+    footstep_check(0, 0.0, Some(footsteps_msg(0, 0, ctl)), &mut footsteps)?;
 
     for (k, raw) in log.raw.iter().enumerate() {
         let tick = k as u64 + 1;
         let time = log.states[k + 1].time;
-        let s = ctl.tick(&raw.command()).clone();
+        let sample = runner.tick(&raw.command())?;
+        let ctl = runner.controller();
+        let s = ctl.state();
         compare(
             tick,
             time,
             topics::CONTROLLER_STATE,
             &log.states[k + 1],
-            &state_msg(tick, &ctl),
+            &state_msg(tick, ctl),
             names,
         )?;
         let filtered = InputMsg::new(tick, s.time, &s.filtered, 0);
         compare(tick, time, topics::INPUT_FILTERED, &log.filtered[k], &filtered, names)?;
         let now = (ctl.planned_footsteps().len(), ctl.executed_footsteps().len());
-        let emitted = (now != seen).then(|| footsteps_msg(tick, nanos(s.time), &ctl));
+        let emitted = (now != seen).then(|| footsteps_msg(tick, nanos(s.time), ctl));
         seen = now;
         footstep_check(tick, time, emitted, &mut footsteps)?;
+        if let Some(sample) = sample {
+            let measured = SimMeasuredMsg::new(tick, nanos(s.time), &sample);
+            compare(tick, time, topics::SIM_MEASURED, &log.sim[k], &measured, names)?;
+        }
     }
     if let Some(extra) = footsteps.next() {
         return Err(differs(
@@ -124,6 +199,7 @@ pub fn replay(log: &LogFile) -> Result<ReplayReport, ReplayError> {
     Ok(ReplayReport {
         scenario: log.meta.scenario.clone(),
         world: log.meta.world.clone(),
+        scene,
         ticks: log.ticks(),
         duration_s: log.duration(),
         steps: log.states.last().map_or(0, |s| s.steps),

@@ -561,25 +561,39 @@ impl Trajectory {
     }
 }
 
+/// The name of a built-in scenario's preset scene: `find-hidden-object` → `hidden-object`,
+/// `look-under-table` → `under-table`, anything else → `empty` (see [`scene_by_name`]).
+pub fn scenario_scene_name(scenario: &str) -> &'static str {
+    match scenario {
+        "find-hidden-object" => "hidden-object",
+        "look-under-table" => "under-table",
+        _ => "empty",
+    }
+}
+
+/// The preset scenes by name.
+fn preset_scene(name: &str) -> Option<Scene> {
+    match name {
+        "empty" => Some(Scene::empty()),
+        "hidden-object" => Some(Scene::hidden_object()),
+        "under-table" => Some(Scene::under_table()),
+        _ => None,
+    }
+}
+
 /// The scene of a built-in scenario: `find-hidden-object` → [`Scene::hidden_object`],
 /// `look-under-table` → [`Scene::under_table`], anything else → [`Scene::empty`].
 pub fn scenario_scene(scenario: &str) -> Scene {
-    match scenario {
-        "find-hidden-object" => Scene::hidden_object(),
-        "look-under-table" => Scene::under_table(),
-        _ => Scene::empty(),
-    }
+    preset_scene(scenario_scene_name(scenario)).unwrap_or_default()
 }
 
 /// A preset scene by name: `empty`, `hidden-object`, `under-table`, or a built-in scenario's
 /// name (its scene, see [`scenario_scene`]).
 pub fn scene_by_name(name: &str) -> Result<Scene, SimulationError> {
-    match name {
-        "empty" => Ok(Scene::empty()),
-        "hidden-object" => Ok(Scene::hidden_object()),
-        "under-table" => Ok(Scene::under_table()),
-        _ if Scenario::names().any(|n| n == name) => Ok(scenario_scene(name)),
-        _ => Err(SimulationError::Settings(format!(
+    match preset_scene(name) {
+        Some(scene) => Ok(scene),
+        None if Scenario::names().any(|n| n == name) => Ok(scenario_scene(name)),
+        None => Err(SimulationError::Settings(format!(
             "unknown scene '{name}' (known: empty, hidden-object, under-table, or a scenario name)"
         ))),
     }
@@ -625,7 +639,8 @@ pub fn run_rapier_with(
 }
 
 /// [`run_rapier`], recording the run into the MCAP file `log` (with the world's measurements
-/// on `/sim/measured`); the file is complete when this returns `Ok`.
+/// on `/sim/measured`, and the scene's name in the run metadata, so that
+/// [`crate::replay`] rebuilds the same world); the file is complete when this returns `Ok`.
 pub fn run_rapier_logged(
     config: Config,
     scenario: &Scenario,
@@ -634,8 +649,10 @@ pub fn run_rapier_logged(
     progress: impl FnMut(f64),
 ) -> Result<(Summary, Simulation), SimulationError> {
     let settings = SimulationSettings::for_config(&config)?;
+    let scene_name = scenario_scene_name(&scenario.name);
     let scene = scenario_scene(&scenario.name);
-    run_rapier_inner(config, settings, &scene, scenario, Some((log, log_settings)), progress)
+    let run = RunInfo::new(&scenario.name, &scenario.description, WORLD).scene(scene_name);
+    run_rapier_inner(config, settings, &scene, scenario, Some((log, log_settings, run)), progress)
 }
 
 fn run_rapier_inner(
@@ -643,7 +660,7 @@ fn run_rapier_inner(
     settings: SimulationSettings,
     scene: &Scene,
     scenario: &Scenario,
-    log: Option<(&Path, LogSettings)>,
+    log: Option<(&Path, LogSettings, RunInfo)>,
     mut progress: impl FnMut(f64),
 ) -> Result<(Summary, Simulation), SimulationError> {
     let mut sim = Simulation::new(config, settings, scene)?;
@@ -651,10 +668,7 @@ fn run_rapier_inner(
     let mut rec = Recorder::new(sim.controller(), &scenario.name, WORLD);
     record(&mut rec, &sim, true);
     let mut logger = match log {
-        Some((path, s)) => {
-            let run = RunInfo::new(&scenario.name, &scenario.description, WORLD);
-            Some(Logger::create(path, sim.controller(), &run, s)?)
-        }
+        Some((path, s, run)) => Some(Logger::create(path, sim.controller(), &run, s)?),
         None => None,
     };
     let n = commands.len().max(1);

@@ -1,14 +1,15 @@
-//! Replay: a recorded run replays bit for bit; a tampered log is caught at the tampered tick;
-//! bad files give one line and a non-zero exit, never a panic.
+//! Replay: a recorded run (kinematic or Rapier world) replays bit for bit; a tampered log is
+//! caught at the tampered tick; bad files give one line and a non-zero exit, never a panic.
 
 use std::borrow::Cow;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command as Process, Output};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
-use headsteer::log::{LogError, topics};
+use headsteer::log::{LogError, LogFile, topics};
 use headsteer::replay::{ReplayError, replay_file};
-use headsteer::{Config, LogSettings, Scenario, run_kinematic_logged};
+use headsteer::{Config, LogSettings, Scenario, run_kinematic_logged, run_rapier_logged};
 use serde_json::{Value, json};
 
 fn headsteer(args: &[&str]) -> Output {
@@ -45,13 +46,22 @@ fn recorded(name: &str) -> (PathBuf, Vec<u8>) {
 fn rewrite(
     bytes: &[u8],
     metadata: bool,
+    edit: impl FnMut(usize, mcap::Message<'static>) -> Option<mcap::Message<'static>>,
+) -> Vec<u8> {
+    rewrite_with(bytes, |m| metadata.then_some(m), edit)
+}
+
+/// [`rewrite`], with `meta` editing (or dropping) each metadata record.
+fn rewrite_with(
+    bytes: &[u8],
+    mut meta: impl FnMut(mcap::records::Metadata) -> Option<mcap::records::Metadata>,
     mut edit: impl FnMut(usize, mcap::Message<'static>) -> Option<mcap::Message<'static>>,
 ) -> Vec<u8> {
     let mut out = mcap::Writer::new(std::io::Cursor::new(Vec::new())).unwrap();
-    if metadata {
-        let summary = mcap::Summary::read(bytes).unwrap().unwrap();
-        for index in &summary.metadata_indexes {
-            out.write_metadata(&mcap::read::metadata(bytes, index).unwrap()).unwrap();
+    let summary = mcap::Summary::read(bytes).unwrap().unwrap();
+    for index in &summary.metadata_indexes {
+        if let Some(m) = meta(mcap::read::metadata(bytes, index).unwrap()) {
+            out.write_metadata(&m).unwrap();
         }
     }
     let mut counts = std::collections::BTreeMap::<String, usize>::new();
@@ -271,21 +281,184 @@ fn damaged_bytes_never_panic() {
     assert!(failed > ok, "{failed} flips caught, {ok} replayed");
 }
 
+/// A run of the Rapier world, recorded once for the tests below (the world is slower than
+/// the kinematic one): [`SCRIPT`], with one step.
+fn rapier_recorded() -> &'static (PathBuf, Vec<u8>) {
+    static LOG: OnceLock<(PathBuf, Vec<u8>)> = OnceLock::new();
+    LOG.get_or_init(|| {
+        let path = dir("rapier").join("run.mcap");
+        let scenario = Scenario::parse("short-turn", SCRIPT).unwrap();
+        let config = Config::builtin().unwrap();
+        let (summary, _) =
+            run_rapier_logged(config, &scenario, &path, LogSettings::default(), |_| {}).unwrap();
+        assert!(summary.steps >= 1, "the script should make the robot step");
+        assert!(!summary.fell);
+        let bytes = std::fs::read(&path).unwrap();
+        (path, bytes)
+    })
+}
+
+/// The run metadata record with `f` applied to its key-value map.
+fn edit_meta(
+    f: impl Fn(&mut BTreeMap<String, String>),
+) -> impl FnMut(mcap::records::Metadata) -> Option<mcap::records::Metadata> {
+    move |mut m| {
+        if m.name == headsteer::log::META_NAME {
+            f(&mut m.metadata);
+        }
+        Some(m)
+    }
+}
+
 #[test]
-fn a_rapier_log_is_refused_clearly() {
+fn a_rapier_run_replays_identically_with_its_scene() {
+    let (path, _) = rapier_recorded();
+    let log = LogFile::read(path).unwrap();
+    assert_eq!(log.meta.scene.as_deref(), Some("empty"));
+    assert_eq!(log.sim.len(), 1000);
+    let report = replay_file(path).unwrap();
+    assert_eq!(report.world, "rapier");
+    assert_eq!(report.scene.as_deref(), Some("empty"));
+    assert_eq!(report.ticks, 1000);
+    assert!(report.steps >= 1);
+    let out = headsteer(&["replay", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.trim().lines().count(), 1);
+    assert!(
+        text.starts_with("replay OK: short-turn (rapier world, scene empty), 1000 ticks"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_scenario_with_props_records_its_scene_and_replays_in_it() {
+    // The first second of find-hidden-object, beside the screen.
+    let mut scenario = Scenario::builtin("find-hidden-object").unwrap();
+    let end = scenario.at(1.0).axes;
+    scenario.keys.retain(|(t, _)| *t < 1.0);
+    scenario.keys.push((1.0, end));
+    let path = dir("rapier-props").join("hidden.mcap");
+    let config = Config::builtin().unwrap();
+    run_rapier_logged(config, &scenario, &path, LogSettings::default(), |_| {}).unwrap();
+    assert_eq!(LogFile::read(&path).unwrap().meta.scene.as_deref(), Some("hidden-object"));
+    let report = replay_file(&path).unwrap();
+    assert_eq!(report.scene.as_deref(), Some("hidden-object"));
+    assert_eq!(report.ticks, 200);
+}
+
+#[test]
+fn a_tampered_measurement_is_caught_at_its_tick() {
+    let (_, bytes) = rapier_recorded();
+    let tampered = rewrite(bytes, true, |i, m| {
+        if m.channel.topic == topics::SIM_MEASURED && i == 300 {
+            Some(with_json(m, |v| {
+                let f = v["feet"][0]["force"]["z"].as_f64().unwrap();
+                v["feet"][0]["force"]["z"] = json!(f64::from_bits(f.to_bits() + 1));
+            }))
+        } else {
+            Some(m)
+        }
+    });
+    let path = write(&dir("tamper-sim"), "t.mcap", &tampered);
+    match replay_file(&path) {
+        Err(ReplayError::Differs { tick, topic, field, .. }) => {
+            assert_eq!(tick, 301);
+            assert_eq!(topic, topics::SIM_MEASURED);
+            assert_eq!(field, "feet[0].force.z");
+        }
+        other => panic!("expected a difference at tick 301, got {other:?}"),
+    }
+    let err = cli_fails(&path, "tick 301");
+    assert!(err.contains("/sim/measured feet[0].force.z"), "{err}");
+}
+
+#[test]
+fn a_tampered_input_changes_the_rapier_replay() {
+    let (_, bytes) = rapier_recorded();
+    let tampered = rewrite(bytes, true, |i, m| {
+        if m.channel.topic == topics::INPUT_RAW && i == 399 {
+            Some(with_json(m, |v| v["axes"][5] = json!(0.9)))
+        } else {
+            Some(m)
+        }
+    });
+    match replay_file(write(&dir("tamper-rapier-input"), "t.mcap", &tampered)) {
+        Err(ReplayError::Differs { tick, .. }) => assert_eq!(tick, 400),
+        other => panic!("expected a difference at tick 400, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_rapier_log_without_a_scene_replays_in_its_scenarios_scene() {
+    // Logs of earlier versions do not record the scene: the scenario's is taken.
+    let (_, bytes) = rapier_recorded();
+    let d = dir("rapier-scene");
+    let old = rewrite_with(bytes, edit_meta(|m| drop(m.remove("scene"))), |_, m| Some(m));
+    let path = write(&d, "old.mcap", &old);
+    assert_eq!(LogFile::read(&path).unwrap().meta.scene, None);
+    assert_eq!(replay_file(&path).unwrap().scene.as_deref(), Some("empty"));
+    // A scene this version does not know is a one-line error.
+    let unknown = rewrite_with(
+        bytes,
+        edit_meta(|m| drop(m.insert("scene".into(), "moon-base".into()))),
+        |_, m| Some(m),
+    );
+    let path = write(&d, "unknown.mcap", &unknown);
+    assert!(matches!(replay_file(&path), Err(ReplayError::Simulation(_))));
+    cli_fails(&path, "unknown scene 'moon-base'");
+}
+
+#[test]
+fn a_rapier_log_without_measurements_or_of_another_world_is_refused_clearly() {
+    let (_, bytes) = rapier_recorded();
+    let d = dir("rapier-refused");
+    let no_sim =
+        rewrite(bytes, true, |_, m| (m.channel.topic != topics::SIM_MEASURED).then_some(m));
+    let path = write(&d, "no-sim.mcap", &no_sim);
+    assert_eq!(
+        replay_file(&path).unwrap_err(),
+        ReplayError::Log(LogError::MissingChannel(topics::SIM_MEASURED.into()))
+    );
+    cli_fails(&path, "no channel /sim/measured");
+    let other = rewrite_with(
+        bytes,
+        edit_meta(|m| drop(m.insert("world".into(), "mujoco".into()))),
+        |_, m| Some(m),
+    );
+    let path = write(&d, "mujoco.mcap", &other);
+    assert_eq!(replay_file(&path).unwrap_err(), ReplayError::Unsupported("mujoco".into()));
+    cli_fails(&path, "'mujoco' world");
+}
+
+#[test]
+fn the_cli_records_a_rapier_run_and_replays_it() {
+    let d = dir("cli-rapier");
+    let script = write(&d, "nod.csv", b"0, 0,0,0, 0,0,0\n0.2, 0,0,0, 0,0.5,0\n2, 0,0,0, 0,0.5,0\n");
+    let log = d.join("nod.mcap");
+    let (s, l) = (script.to_str().unwrap(), log.to_str().unwrap());
+    let out = headsteer(&["run", "--scenario", s, "--world", "rapier", "--log", l, "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = headsteer(&["replay", l]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.starts_with("replay OK: nod (rapier world, scene empty), 400 ticks"), "{text}");
+}
+
+#[test]
+fn a_log_that_starts_mid_run_is_refused() {
+    // A second `run(log=...)` of the same Python object logs from where the first left off.
     let mut ctl = headsteer::Controller::new(Config::builtin().unwrap()).unwrap();
-    let run = headsteer::RunInfo::new("sim", "", "rapier");
-    let mut logger = headsteer::Logger::new(
-        std::io::Cursor::new(Vec::new()),
-        &ctl,
-        &run,
-        LogSettings::default(),
-    )
-    .unwrap();
+    for _ in 0..3 {
+        ctl.tick(&headsteer::Command::ZERO);
+    }
+    let run = headsteer::RunInfo::new("later", "", "kinematic");
+    let cursor = std::io::Cursor::new(Vec::new());
+    let mut logger = headsteer::Logger::new(cursor, &ctl, &run, LogSettings::default()).unwrap();
     ctl.tick(&headsteer::Command::ZERO);
     logger.log_tick(&headsteer::Command::ZERO, &ctl, None).unwrap();
     let bytes = logger.finish().unwrap().into_inner();
-    let path = write(&dir("rapier"), "r.mcap", &bytes);
-    assert_eq!(replay_file(&path).unwrap_err(), ReplayError::Unsupported("rapier".into()));
-    cli_fails(&path, "rapier");
+    let path = write(&dir("mid-run"), "m.mcap", &bytes);
+    assert!(matches!(replay_file(&path), Err(ReplayError::NotFromStart(t)) if t == 0.015));
+    cli_fails(&path, "not at the start of a run");
 }

@@ -21,7 +21,7 @@
 //! Log and publish times are the simulated time in nanoseconds, nothing reads a clock and
 //! compression is single-threaded, so the same run gives a byte-identical file. A metadata
 //! record [`META_NAME`] stores what a replay needs: the robot's TOML and URDF texts, the
-//! scenario and the world.
+//! scenario, the world and (in the Rapier world) the scene.
 
 mod msg;
 mod read;
@@ -159,16 +159,27 @@ pub struct RunInfo {
     pub description: String,
     /// `kinematic` or `rapier`.
     pub world: String,
+    /// The Rapier world's scene, by a name [`crate::scene_by_name`] knows (metadata key
+    /// `scene`); `None`: not recorded (the kinematic world, or logs of older versions), and a
+    /// replay takes the scenario's scene ([`crate::sim::scenario_scene`]).
+    pub scene: Option<String>,
 }
 
 impl RunInfo {
-    /// A run of `scenario` (name, description) in `world`.
+    /// A run of `scenario` (name, description) in `world`, without a scene.
     pub fn new(scenario: &str, description: &str, world: &str) -> RunInfo {
         RunInfo {
             scenario: scenario.to_string(),
             description: description.to_string(),
             world: world.to_string(),
+            scene: None,
         }
+    }
+
+    /// In the scene called `name` (see the field `scene`).
+    pub fn scene(mut self, name: &str) -> RunInfo {
+        self.scene = Some(name.to_string());
+        self
     }
 }
 
@@ -336,7 +347,7 @@ impl<W: Write + Seek> Logger<W> {
         let joints_json =
             serde_json::to_string(&joint_names).map_err(|e| LogError::Write(e.to_string()))?;
 
-        let meta: BTreeMap<String, String> = [
+        let mut meta: BTreeMap<String, String> = [
             ("format", FORMAT.to_string()),
             ("headsteer_version", env!("CARGO_PKG_VERSION").to_string()),
             ("scenario", run.scenario.clone()),
@@ -351,6 +362,10 @@ impl<W: Write + Seek> Logger<W> {
         .into_iter()
         .map(|(k, v)| (k.to_string(), v))
         .collect();
+        // Only when recorded: a run without a scene writes the same file as before.
+        if let Some(scene) = &run.scene {
+            meta.insert("scene".to_string(), scene.clone());
+        }
         sink.writer.write_metadata(&mcap::records::Metadata {
             name: META_NAME.to_string(),
             metadata: meta,
@@ -607,21 +622,7 @@ impl<W: Write + Seek> Logger<W> {
                 id
             }
         };
-        let contact = |k: usize, foot| ContactMsg {
-            foot,
-            force: Vector3::from(&sim.force[k]),
-            cop: sim.cop[k].as_ref().map(Vector2::from),
-        };
-        let msg = SimMeasuredMsg {
-            timestamp: Time::from_nanos(t),
-            tick,
-            q: sim.q.clone(),
-            base: Pose::from(&sim.base),
-            feet: [contact(0, FootName::Left), contact(1, FootName::Right)],
-            cop: sim.cop_combined.as_ref().map(Vector2::from),
-            fell: sim.fell,
-        };
-        self.sink.put(id, t, &msg)
+        self.sink.put(id, t, &SimMeasuredMsg::new(tick, t, sim))
     }
 
     /// `/tf` and `/scene`.

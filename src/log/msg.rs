@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use stepper::Phase;
 use zmp_preview::{Foot, FootPose, Footstep, SupportPhase};
 
+use super::SimSample;
 use crate::command::Command;
 use crate::controller::State;
 
@@ -368,6 +369,26 @@ pub struct SimMeasuredMsg {
     pub cop: Option<Vector2>,
     /// Whether the robot has fallen.
     pub fell: bool,
+}
+
+impl SimMeasuredMsg {
+    /// The message of `sample`, at tick `tick` and simulated time `t_ns` (ns).
+    pub fn new(tick: u64, t_ns: u64, sample: &SimSample) -> SimMeasuredMsg {
+        let contact = |k: usize, foot| ContactMsg {
+            foot,
+            force: Vector3::from(&sample.force[k]),
+            cop: sample.cop[k].as_ref().map(Vector2::from),
+        };
+        SimMeasuredMsg {
+            timestamp: Time::from_nanos(t_ns),
+            tick,
+            q: sample.q.clone(),
+            base: Pose::from(&sample.base),
+            feet: [contact(0, FootName::Left), contact(1, FootName::Right)],
+            cop: sample.cop_combined.as_ref().map(Vector2::from),
+            fell: sample.fell,
+        }
+    }
 }
 
 // Visual channels: write-only, borrowed, f32.

@@ -30,10 +30,14 @@ pub struct RunMeta {
     pub robot_urdf: String,
     /// Joint names, model order (the order of `q`).
     pub joint_names: Vec<String>,
+    /// The Rapier world's scene by name (key `scene`); `None` when the file does not record
+    /// one (the kinematic world, and Rapier logs of older versions: their scenario's scene).
+    pub scene: Option<String>,
 }
 
 impl RunMeta {
     fn from_map(mut m: BTreeMap<String, String>) -> Result<RunMeta, LogError> {
+        let scene = m.remove("scene");
         let mut take = |key: &str| {
             m.remove(key).ok_or_else(|| LogError::Format(format!("run metadata lacks '{key}'")))
         };
@@ -55,6 +59,7 @@ impl RunMeta {
             robot_toml: take("robot_toml")?,
             robot_urdf: take("robot_urdf")?,
             joint_names,
+            scene,
         })
     }
 
@@ -257,7 +262,8 @@ impl LogFile {
         Ok(log)
     }
 
-    /// The ticks are in order: states from 0, inputs from 1, one of each per tick.
+    /// The ticks are in order: states from 0, inputs (and measurements, if any) from 1, one
+    /// of each per tick.
     fn check(&self) -> Result<(), LogError> {
         let order = |what: &str, k: usize, tick: u64| {
             LogError::Format(format!("{what} message {k} is for tick {tick}, expected {k}"))
@@ -290,6 +296,23 @@ impl LogFile {
                 self.raw.len(),
                 self.filtered.len()
             )));
+        }
+        if !self.sim.is_empty() {
+            if let Some((k, m)) = self.sim.iter().enumerate().find(|(k, m)| m.tick != *k as u64 + 1)
+            {
+                return Err(LogError::Format(format!(
+                    "{} message {k} is for tick {}, expected {}",
+                    topics::SIM_MEASURED,
+                    m.tick,
+                    k + 1
+                )));
+            }
+            if self.sim.len() != ticks {
+                return Err(LogError::Format(format!(
+                    "{ticks} ticks of state but {} measurements",
+                    self.sim.len()
+                )));
+            }
         }
         let nq = self.meta.joint_names.len();
         if let Some(s) = self.states.iter().find(|s| s.q.len() != nq) {

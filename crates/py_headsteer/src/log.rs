@@ -44,7 +44,8 @@ fn inputs<'py>(
 /// Reads a run log (``headsteer run --log``, the demo's ``out/*.mcap``) into dicts of new numpy
 /// arrays, one per channel, for plotting:
 ///
-/// - ``meta``: ``scenario``, ``description``, ``world``, ``robot``, ``dt`` (s), ``joint_names``;
+/// - ``meta``: ``scenario``, ``description``, ``world``, ``scene`` (the Rapier world's scene by
+///   name, ``None`` when not recorded), ``robot``, ``dt`` (s), ``joint_names``;
 /// - ``input_raw``, ``input_filtered``: ``t`` (T,) s, ``axes`` (T, 6) (x y z roll pitch yaw; NaN
 ///   where the raw value was not finite), ``buttons`` (T,);
 /// - ``state``: ``t`` (T+1,) s from the initial state, ``phase`` (list of str), ``steps``,
@@ -70,6 +71,7 @@ pub fn read_log<'py>(py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyDict>
     meta.set_item("scenario", &file.meta.scenario)?;
     meta.set_item("description", &file.meta.description)?;
     meta.set_item("world", &file.meta.world)?;
+    meta.set_item("scene", file.meta.scene.as_deref())?;
     meta.set_item("robot", &file.meta.robot)?;
     meta.set_item("dt", dt)?;
     meta.set_item("joint_names", file.meta.joint_names.clone())?;

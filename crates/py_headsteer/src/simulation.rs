@@ -58,11 +58,12 @@ fn run_ticks(
     sim: &mut RsSimulation,
     t: usize,
     flat: &[f64],
-    log: Option<(&str, &str)>,
+    log: Option<(&str, &str, &str)>,
 ) -> Result<Run, SimulationError> {
     let mut logger = match log {
-        Some((path, name)) => {
-            let info = RunInfo::new(name, "run from Python", headsteer::sim::WORLD);
+        Some((path, name, scene)) => {
+            // The scene's name goes into the metadata: `headsteer replay` rebuilds the world.
+            let info = RunInfo::new(name, "run from Python", headsteer::sim::WORLD).scene(scene);
             Some(Logger::create(path, sim.controller(), &info, Default::default())?)
         }
         None => None,
@@ -197,9 +198,9 @@ impl Simulation {
         log: Option<&str>,
         name: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let inner = &mut self.inner;
-        let run =
-            py.detach(|| run_ticks(inner, t, &flat, log.map(|p| (p, name)))).map_err(sim_error)?;
+        let (inner, scene) = (&mut self.inner, self.scene.as_str());
+        let log = log.map(|p| (p, name, scene));
+        let run = py.detach(|| run_ticks(inner, t, &flat, log)).map_err(sim_error)?;
         run_dict(py, &self.inner, &run)
     }
 }
@@ -296,7 +297,9 @@ impl Simulation {
     ///   the first fall, in this run or an earlier one.
     ///
     /// With ``log`` (a path), the run is also recorded as an MCAP file with the world's
-    /// measurements (``read_log(...)["sim"]``; ``name`` labels it). Releases the GIL.
+    /// measurements (``read_log(...)["sim"]``; ``name`` labels it) and the scene's name;
+    /// ``headsteer replay`` re-runs the log of a ``Simulation``'s first run (a later call's
+    /// log starts mid-run, which replay refuses). Releases the GIL.
     #[pyo3(signature = (commands, log = None, name = "python"))]
     fn run<'py>(
         &mut self,

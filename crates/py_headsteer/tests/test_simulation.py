@@ -262,6 +262,7 @@ def test_run_with_a_log(tmp_path):
     same(out, hs.Simulation().run(cmds))  # logging changes nothing
     log = hs.read_log(str(path))
     assert log["meta"]["world"] == "rapier" and log["meta"]["scenario"] == "push"
+    assert log["meta"]["scene"] == "empty"  # recorded, so that `headsteer replay` rebuilds it
     sim = log["sim"]
     assert sim["q"].shape == out["q"].shape and np.allclose(sim["t"], out["t"])
     assert np.array_equal(sim["cop"], out["cop"], equal_nan=True)
