@@ -12,6 +12,10 @@
 //! - `headsteer plot FILE.mcap --out DIR`: the paper's figures of a logged run, PNG and SVG.
 //! - `headsteer scenarios`: the built-in scenarios.
 //! - `headsteer model [--model URDF --config TOML]`: the robot's summary.
+//! - `headsteer live [--world kinematic|rapier] [--model URDF --config TOML] [--log FILE.mcap]
+//!   [--duration S] [--prefix NAME] [--json]`: steer live over iceoryx2 (docs/live.md).
+//! - `headsteer mouse [--keyboard | --evdev [DEVICE] | --spacenavd [SOCKET]] [--config TOML]
+//!   [--prefix NAME]`: publish a 3D mouse or the keyboard to `headsteer live`.
 //!
 //! Errors print one line on stderr and exit with status 1.
 
@@ -25,6 +29,7 @@ use headsteer::{
     Config, ControllerError, LogSettings, Scenario, SimulationSettings, Summary, plot, replay,
     run_kinematic, run_kinematic_logged, run_rapier, run_rapier_logged,
 };
+use headsteer::{live, mouse};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 #[derive(Parser)]
@@ -39,6 +44,15 @@ enum World {
     /// The robot follows the controller's configuration exactly.
     Kinematic,
     /// A Rapier multibody driven by joint names, with the stabilizer (crates/sim_rapier).
+    Rapier,
+}
+
+/// The worlds `headsteer live` can drive.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum LiveWorldArg {
+    /// The robot follows the controller's configuration exactly.
+    Kinematic,
+    /// The controller drives the Rapier world (physics, contacts, falls).
     Rapier,
 }
 
@@ -121,6 +135,47 @@ enum Cmd {
     Model {
         #[command(flatten)]
         robot: RobotArgs,
+    },
+    /// Steer live: the controller every 5 ms in real time, input on <prefix>/input (from
+    /// `headsteer mouse` or any iceoryx2 publisher), state on <prefix>/state. Stops on Ctrl-C,
+    /// SIGTERM or after --duration and reports late ticks (docs/live.md).
+    Live {
+        /// The world the controller drives.
+        #[arg(long, value_enum, default_value = "kinematic")]
+        world: LiveWorldArg,
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// Record the run into this MCAP file (`headsteer replay` checks a kinematic one).
+        #[arg(long, value_name = "FILE.mcap")]
+        log: Option<PathBuf>,
+        /// Stop after this many seconds (default: run until Ctrl-C or SIGTERM).
+        #[arg(long, value_name = "S")]
+        duration: Option<f64>,
+        /// Service prefix: <prefix>/input and <prefix>/state.
+        #[arg(long, value_name = "NAME", default_value = live::ipc::DEFAULT_PREFIX)]
+        prefix: String,
+        /// Print the exit report as one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Publish a 3D mouse on <prefix>/input: spacenavd (default), an evdev node, or the
+    /// keyboard.
+    Mouse {
+        /// Steer from the terminal: W/S A/D R/F, arrows, Q/E, Space stops (docs/live.md).
+        #[arg(long, conflicts_with_all = ["evdev", "spacenavd"])]
+        keyboard: bool,
+        /// Read this evdev node (without a value: the config's `[evdev] device`).
+        #[arg(long, value_name = "DEVICE", num_args = 0..=1, conflicts_with = "spacenavd")]
+        evdev: Option<Option<PathBuf>>,
+        /// spacenavd's socket (default: the config's, else /var/run/spnav.sock).
+        #[arg(long, value_name = "SOCKET")]
+        spacenavd: Option<PathBuf>,
+        /// Axis map, scaling, dead zone and signs (TOML; docs/live.md lists the defaults).
+        #[arg(long, value_name = "TOML")]
+        config: Option<PathBuf>,
+        /// Service prefix: publishes on <prefix>/input.
+        #[arg(long, value_name = "NAME", default_value = live::ipc::DEFAULT_PREFIX)]
+        prefix: String,
     },
 }
 
@@ -377,6 +432,92 @@ fn model_summary(config: &Config) -> Result<(), ControllerError> {
     Ok(())
 }
 
+fn run_live(
+    world: LiveWorldArg,
+    robot: &RobotArgs,
+    log: Option<PathBuf>,
+    duration: Option<f64>,
+    prefix: String,
+    json: bool,
+) -> CliResult<()> {
+    let config = load_config(robot)?;
+    let world = match world {
+        LiveWorldArg::Kinematic => live::WorldKind::Kinematic,
+        LiveWorldArg::Rapier => live::WorldKind::Rapier,
+    };
+    let settings =
+        live::LiveSettings::default().prefix(prefix).world(world).duration(duration).log(log);
+    let report = live::run(config, &settings, |msg| {
+        eprintln!("{msg}; stop with Ctrl-C");
+    })?;
+    if json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        println!("{report}");
+    }
+    Ok(())
+}
+
+fn run_mouse(
+    keyboard: bool,
+    evdev: Option<Option<PathBuf>>,
+    spacenavd: Option<PathBuf>,
+    config: Option<PathBuf>,
+    prefix: String,
+) -> CliResult<()> {
+    let config = match &config {
+        Some(path) => mouse::MouseConfig::load(path)?,
+        None => mouse::MouseConfig::default(),
+    };
+    let source = match (keyboard, evdev, spacenavd) {
+        (true, _, _) => mouse::Source::Keyboard,
+        (_, Some(Some(device)), _) => mouse::Source::Evdev(device),
+        (_, Some(None), _) => mouse::Source::Evdev(
+            config
+                .evdev_device
+                .clone()
+                .ok_or("--evdev needs a device (or `[evdev] device` in the --config file)")?,
+        ),
+        (_, None, Some(socket)) => mouse::Source::Spacenavd(socket),
+        (_, None, None) => mouse::Source::Spacenavd(config.spacenavd_socket.clone()),
+    };
+    let tty = std::io::stderr().is_terminal();
+    let from = match &source {
+        mouse::Source::Keyboard => "the keyboard".to_string(),
+        mouse::Source::Evdev(p) => format!("evdev {}", p.display()),
+        mouse::Source::Spacenavd(p) => format!("spacenavd {}", p.display()),
+    };
+    let keyboard = source == mouse::Source::Keyboard;
+    let ready = || {
+        eprintln!(
+            "headsteer mouse: {from} -> {} at {} Hz; stop with Ctrl-C",
+            live::ipc::input_service(&prefix),
+            config.rate_hz
+        );
+        if keyboard {
+            eprintln!("{}", mouse::keyboard::HELP);
+        }
+    };
+    let report = mouse::run(&source, &config, &prefix, ready, |c| {
+        let a = c.axes;
+        let line = format!(
+            "x {:+.2}  y {:+.2}  z {:+.2}  roll {:+.2}  pitch {:+.2}  yaw {:+.2}  buttons {:#x}",
+            a[0], a[1], a[2], a[3], a[4], a[5], c.buttons
+        );
+        if tty {
+            eprint!("\r\x1b[K{line}");
+        } else {
+            eprintln!("{line}");
+        }
+    });
+    if tty {
+        eprintln!();
+    }
+    let report = report?;
+    eprintln!("headsteer mouse: {} samples published", report.published);
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result: CliResult<()> = match cli.command {
@@ -405,6 +546,12 @@ fn main() -> ExitCode {
                 }
             }
             Ok(())
+        }
+        Some(Cmd::Live { world, robot, log, duration, prefix, json }) => {
+            run_live(world, &robot, log, duration, prefix, json)
+        }
+        Some(Cmd::Mouse { keyboard, evdev, spacenavd, config, prefix }) => {
+            run_mouse(keyboard, evdev, spacenavd, config, prefix)
         }
         Some(Cmd::Model { robot }) => {
             load_config(&robot).and_then(|c| model_summary(&c)).map_err(Into::into)
