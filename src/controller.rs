@@ -358,12 +358,14 @@ impl Controller {
         let head_motion =
             (self.head_target.rotation * Vector3::new(filtered[0], filtered[1], filtered[2])).xy();
         let walking_done = self.walker.as_ref().is_none_or(|w| w.is_done());
+        let waist_tilt = (waist.rotation * Vector3::z()).z.clamp(-1.0, 1.0).acos();
         let feet_now = self.walker.as_ref().map_or(self.feet, |w| *w.planned_feet());
         let out = self.stepper.update(&StepperInput {
             time,
             head_ground: head.translation.vector.xy(),
             head_yaw: yaw_of(&head.rotation),
             waist_yaw: yaw_of(&waist.rotation),
+            waist_tilt,
             head_motion,
             feet: feet_now,
             walking_done,
@@ -420,6 +422,14 @@ impl Controller {
         if roll.abs() > self.head_roll_reach {
             let roll = roll.clamp(-self.head_roll_reach, self.head_roll_reach);
             r = UnitQuaternion::from_euler_angles(roll, pitch, yaw);
+        }
+        // A lean past the stepper's `lean_limit`: the head has dragged the body over (a head
+        // pushed or turned beyond what legs, torso and neck reach upright). The stepper steps
+        // if the head is driven; here the head target stops where the head is, so the lean
+        // grows no further and the posture level can take it back.
+        if waist_tilt > self.config.stepping.lean_limit {
+            p = head.translation.vector;
+            r = head.rotation;
         }
         let standing = out.phase == Phase::Steering || out.phase == Phase::Stopping;
         if !standing {

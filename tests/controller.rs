@@ -9,7 +9,7 @@ fn states(commands: &[Command]) -> Vec<State> {
 
 #[test]
 fn same_commands_give_bit_identical_states() {
-    let scenario = Scenario::builtin("look-under-table").unwrap();
+    let scenario = Scenario::builtin("turn-on-spot").unwrap();
     let commands = scenario.commands(0.005);
     let a = states(&commands);
     let b = states(&commands);

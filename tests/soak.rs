@@ -125,3 +125,26 @@ fn the_random_user_is_seeded_smooth_and_uses_every_axis() {
     }
     assert!(lowest > -(MAX_CROUCH + 0.05), "head lowered by {lowest} m");
 }
+
+#[test]
+fn the_head_does_not_drag_the_waist_past_the_lean_limit() {
+    // The sessions whose plans leaned the most (0.33-0.61 rad) before the lean trigger and
+    // hold existed; seeds 24 and 44 then toppled the simulated robot. Kinematic world: the
+    // lean is the controller's own plan.
+    let config = Config::builtin().unwrap();
+    let limit = config.stepping.lean_limit;
+    let dt = config.controller.dt;
+    for seed in [3, 14, 20, 24, 44] {
+        let mut ctl = Controller::new(config.clone()).unwrap();
+        let user = RandomUser::new(seed, DURATION, ctl.state());
+        let mut worst = 0.0f64;
+        for k in 1..=(DURATION / dt) as usize {
+            let c = user.command(k as f64 * dt, ctl.state());
+            let s = ctl.tick(&c);
+            worst = worst.max((s.base.rotation * nalgebra::Vector3::z()).z.clamp(-1.0, 1.0).acos());
+        }
+        // The lean overshoots the limit by what one tick of motion adds, a few mrad.
+        assert!(worst < limit + 0.02, "seed {seed}: waist leaned {worst} rad (limit {limit})");
+        assert!(ctl.state().steps > 0, "seed {seed} still steps");
+    }
+}

@@ -32,7 +32,11 @@
 //!      outwards (`head_motion · (head − centre) > 0`). After a forward step the support
 //!      centre has moved about 0.15 m and the head, locked where it stopped, is left ~8 cm
 //!      *behind* it: outside the circle but moving in, so no step back is taken;
-//!   2. *yaw*: |head yaw − waist yaw| (wrapped) is more than `yaw_limit` (40°).
+//!   2. *lean* (ours, not the paper's): the waist leans more than `lean_limit` (15°) from
+//!      the vertical while the head is driven: the IK is leaning the whole body to follow a
+//!      head near its reach. A translation step in the direction of `head_motion`, as for
+//!      the safe circle;
+//!   3. *yaw*: |head yaw − waist yaw| (wrapped) is more than `yaw_limit` (40°).
 //! - **Stopping**: `stop_head` asks the filter for a zero-velocity target. It ends when the
 //!   filter reports `head_stopped` and at least `stop_time` (0.25 s) has passed, or after
 //!   `stop_timeout` (1 s) in any case.
@@ -145,6 +149,7 @@
 //!     head_ground: Vector2::new(0.07, 0.0), // at the safe circle
 //!     head_yaw: 0.0,
 //!     waist_yaw: 0.0,
+//!     waist_tilt: 0.0,
 //!     head_motion: Vector2::new(1.0, 0.0), // pushing forward
 //!     feet,
 //!     walking_done: true,

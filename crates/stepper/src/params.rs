@@ -30,6 +30,12 @@ pub struct StepperParams {
     /// Head yaw relative to the waist beyond which a rotation step is taken (rad). Default 40°
     /// (TOML `yaw_limit_deg = 40`).
     pub yaw_limit: f64,
+    /// Lean of the waist from the vertical that triggers a step while the head is driven
+    /// (rad; TOML `lean_limit_deg`). Default 15°. Our addition to the paper's two triggers:
+    /// a head pushed near its reach can make the IK lean the whole body while the CoM stays
+    /// over the feet (the cart-table model does not see it, a real robot topples); stepping
+    /// towards the head takes the lean away.
+    pub lean_limit: f64,
     /// Distance between the sole centres after a recovery (m), the half-sitting stance.
     /// Default 0.20.
     pub recovery_feet_distance: f64,
@@ -106,6 +112,7 @@ impl Default for StepperParams {
             beta_x: 0.05,
             beta_y: 0.05,
             yaw_limit: 40f64.to_radians(),
+            lean_limit: 15f64.to_radians(),
             recovery_feet_distance: 0.20,
             stop_time: 0.25,
             stop_timeout: 1.0,
@@ -156,6 +163,8 @@ setters! {
     beta_y: f64;
     /// Sets the yaw trigger (rad).
     yaw_limit: f64;
+    /// Sets the lean trigger (rad).
+    lean_limit: f64;
     /// Sets the recovery feet distance (m).
     recovery_feet_distance: f64;
     /// Sets the head stop time (s).
@@ -229,6 +238,7 @@ impl StepperParams {
             ("alpha_x", self.alpha_x),
             ("alpha_y", self.alpha_y),
             ("yaw_limit", self.yaw_limit),
+            ("lean_limit", self.lean_limit),
             ("recovery_feet_distance", self.recovery_feet_distance),
             ("stop_time", self.stop_time),
             ("stop_timeout", self.stop_timeout),
@@ -262,6 +272,9 @@ impl StepperParams {
             if value >= PI {
                 return Err(invalid(name, value, "must be below π"));
             }
+        }
+        if self.lean_limit >= PI / 2.0 {
+            return Err(invalid("lean_limit", self.lean_limit, "must be below π/2"));
         }
         if self.rotation_done_yaw > self.yaw_limit {
             return Err(invalid(
@@ -328,7 +341,7 @@ impl StepperParams {
     /// table, which must exist, and the sole size from `[feet]` (`length`, `width`) when
     /// present. Every `[stepping]` key is optional (missing keys keep their defaults); an
     /// unknown key or a wrong type is an error, and the result is validated. Keys: the field
-    /// names, with angles in degrees under `yaw_limit_deg`, `max_step_yaw_deg`,
+    /// names, with angles in degrees under `yaw_limit_deg`, `lean_limit_deg`, `max_step_yaw_deg`,
     /// `rotation_done_yaw_deg` and `turn_rate_settled_deg` (°/s). Other tables belong to other crates and are ignored.
     pub fn from_toml_str(text: &str) -> Result<StepperParams, StepperError> {
         let view: ConfigView = toml::from_str(text).map_err(|e| {
@@ -349,6 +362,7 @@ impl StepperParams {
         set(&mut p.beta_x, s.beta_x);
         set(&mut p.beta_y, s.beta_y);
         set(&mut p.yaw_limit, s.yaw_limit_deg.map(f64::to_radians));
+        set(&mut p.lean_limit, s.lean_limit_deg.map(f64::to_radians));
         set(&mut p.recovery_feet_distance, s.recovery_feet_distance);
         set(&mut p.stop_time, s.stop_time);
         set(&mut p.stop_timeout, s.stop_timeout);
@@ -402,6 +416,7 @@ struct SteppingTable {
     beta_x: Option<f64>,
     beta_y: Option<f64>,
     yaw_limit_deg: Option<f64>,
+    lean_limit_deg: Option<f64>,
     recovery_feet_distance: Option<f64>,
     stop_time: Option<f64>,
     stop_timeout: Option<f64>,

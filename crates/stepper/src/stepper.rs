@@ -44,6 +44,8 @@ pub struct StepperInput {
     pub head_yaw: f64,
     /// Waist yaw (rad).
     pub waist_yaw: f64,
+    /// Lean of the waist: the angle of its z axis from the vertical (rad, ≥ 0).
+    pub waist_tilt: f64,
     /// Direction of the user's translational command or of the head's velocity on the ground
     /// (any length; zero when the head is not driven). The safe circle triggers only while
     /// the head moves outwards, so a head left outside the circle by a step (behind the new
@@ -64,6 +66,13 @@ pub enum Trigger {
     SafeCircle {
         /// Distance of the head projection from the support centre (m), ≥ `safe_radius`.
         distance: f64,
+        /// Unit direction of `head_motion` at the trigger (world).
+        direction: Vector2<f64>,
+    },
+    /// The waist leaned more than `lean_limit` while the head was driven.
+    Lean {
+        /// Waist lean from the vertical (rad), > `lean_limit`.
+        tilt: f64,
         /// Unit direction of `head_motion` at the trigger (world).
         direction: Vector2<f64>,
     },
@@ -285,7 +294,7 @@ impl Stepper {
                 if t - since + TIME_EPS >= p.straighten_time {
                     events.push(StepperEvent::Straightened);
                     let first = match trigger {
-                        Trigger::SafeCircle { direction, .. } => {
+                        Trigger::SafeCircle { direction, .. } | Trigger::Lean { direction, .. } => {
                             self.first_translation(input, direction, &mut events)
                         }
                         Trigger::Yaw { relative_yaw } => {
@@ -501,8 +510,9 @@ fn fit(
 }
 
 /// The trigger of this tick in `Steering`, if any: the safe circle first (distance ≥
-/// `safe_radius` while the head moves outwards, `head_motion · offset > 0`), then the yaw
-/// (|head yaw − waist yaw| > `yaw_limit`).
+/// `safe_radius` while the head moves outwards, `head_motion · offset > 0`), then the lean
+/// (waist tilt > `lean_limit` while the head is driven), then the yaw (|head yaw − waist
+/// yaw| > `yaw_limit`).
 fn trigger(params: &StepperParams, input: &StepperInput) -> Option<Trigger> {
     let offset = input.head_ground - input.feet.center();
     let distance = offset.norm();
@@ -510,6 +520,10 @@ fn trigger(params: &StepperParams, input: &StepperInput) -> Option<Trigger> {
     if distance >= params.safe_radius && speed > 0.0 && input.head_motion.dot(&offset) > 0.0 {
         let direction = input.head_motion / speed;
         return Some(Trigger::SafeCircle { distance, direction });
+    }
+    if input.waist_tilt > params.lean_limit && speed > 0.0 {
+        let direction = input.head_motion / speed;
+        return Some(Trigger::Lean { tilt: input.waist_tilt, direction });
     }
     let relative_yaw = wrap_angle(input.head_yaw - input.waist_yaw);
     if relative_yaw.abs() > params.yaw_limit {
@@ -530,6 +544,7 @@ fn validate(input: &StepperInput, last_time: Option<f64>) -> Result<(), StepperE
     finite("head_ground", input.head_ground.as_slice())?;
     finite("head_yaw", &[input.head_yaw])?;
     finite("waist_yaw", &[input.waist_yaw])?;
+    finite("waist_tilt", &[input.waist_tilt])?;
     finite("head_motion", input.head_motion.as_slice())?;
     let (l, r) = (&input.feet.left, &input.feet.right);
     finite("feet.left", &[l.position.x, l.position.y, l.position.z, l.yaw])?;

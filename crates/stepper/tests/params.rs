@@ -14,8 +14,10 @@ fn hrp2c_config_gives_the_papers_values() {
     assert_eq!(p.recovery_feet_distance, 0.20);
     // From `[feet]`.
     assert_eq!((p.sole_length, p.sole_width), (0.23, 0.14));
-    // Everything else at its default, and the defaults are the config's values.
-    assert_eq!(p, StepperParams::default());
+    // hrp2c's own reach (its swing leg straightens beyond 0.32 m at walking height); the
+    // rest at its default, and the defaults are the config's values.
+    assert_eq!(p.max_reach, 0.32);
+    assert_eq!(p, StepperParams::default().max_reach(0.32));
     assert!(Stepper::new(p).is_ok());
 }
 
@@ -30,6 +32,7 @@ fn keys_override_defaults_with_degrees_converted() {
         [stepping]
         safe_radius = 0.08
         yaw_limit_deg = 30
+        lean_limit_deg = 12
         max_step_yaw_deg = 35.0
         rotation_done_yaw_deg = 5.0
         turn_rate_settled_deg = 3.0
@@ -41,6 +44,7 @@ fn keys_override_defaults_with_degrees_converted() {
     let p = StepperParams::from_toml_str(text).unwrap();
     assert_eq!(p.safe_radius, 0.08);
     assert!((p.yaw_limit - 30f64.to_radians()).abs() < 1e-15);
+    assert!((p.lean_limit - 12f64.to_radians()).abs() < 1e-15);
     assert!((p.max_step_yaw - 35f64.to_radians()).abs() < 1e-15);
     assert!((p.rotation_done_yaw - 5f64.to_radians()).abs() < 1e-15);
     assert!((p.turn_rate_settled - 3f64.to_radians()).abs() < 1e-15);

@@ -121,6 +121,49 @@ fn yaw_trigger_above_40_degrees_relative_to_the_waist() {
     }
 }
 
+#[test]
+fn lean_trigger_above_15_degrees_while_the_head_is_driven_and_steps_towards_it() {
+    let feet = stance();
+    for (tilt, motion, fires) in [
+        (deg(15.0), Vector2::new(0.0, -1.0), false),
+        (deg(15.0) + 1e-9, Vector2::new(0.0, -1.0), true),
+        (deg(30.0), Vector2::new(0.5, 0.5), true),
+        // Not driven: no step (the controller holds the head target instead).
+        (deg(30.0), Vector2::zeros(), false),
+    ] {
+        let mut s = stepper();
+        let mut inp = input(0.0, feet);
+        inp.waist_tilt = tilt;
+        inp.head_motion = motion;
+        let out = s.update(&inp).unwrap();
+        assert_eq!(out.phase == Phase::Stopping, fires, "tilt {tilt} motion {motion:?}");
+        if fires {
+            let Some(StepperEvent::Triggered(Trigger::Lean { tilt: t, direction })) =
+                events(&out).first().copied()
+            else {
+                panic!("no lean trigger: {:?}", events(&out));
+            };
+            assert_eq!(t, tilt);
+            assert!(close((direction - motion.normalize()).norm(), 0.0, 1e-15));
+        }
+    }
+    // The step goes the way the head was pushed: sideways to the right, the right foot.
+    let mut s = stepper();
+    let mut inp = input(0.0, feet);
+    inp.waist_tilt = deg(20.0);
+    inp.head_motion = Vector2::new(0.0, -1.0);
+    s.update(&inp).unwrap();
+    inp.head_motion = Vector2::zeros();
+    inp.waist_tilt = 0.0;
+    inp.head_stopped = true;
+    let (_, plan) = run_to_plan(&mut s, inp, 1);
+    assert_eq!(plan.len(), 1);
+    assert_eq!(plan[0].foot, Foot::Right);
+    assert!(plan[0].position.y < feet.right.position.y - 0.05, "{:?}", plan[0]);
+    // A lean limit of π/2 or more is refused.
+    assert!(Stepper::new(StepperParams::default().lean_limit(deg(90.0))).is_err());
+}
+
 fn stepper_wrap(a: f64) -> f64 {
     zmp_preview::wrap_angle(a)
 }
