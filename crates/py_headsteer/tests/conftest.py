@@ -1,5 +1,7 @@
 """Shared fixtures: the built-in robot, its files in the repository, a random configuration."""
 
+import sys
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -53,3 +55,30 @@ def rotvec_of(r):
         return np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]]) / 2
     axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
     return axis / (2 * np.sin(angle)) * angle
+
+
+@pytest.fixture
+def no_forced_switches():
+    """With a huge switch interval a thread gives the GIL away only when it releases it."""
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    yield
+    sys.setswitchinterval(old)
+
+
+def runs_alongside(call):
+    """Whether this thread got to run while `call` ran in another one."""
+    started, finished = threading.Event(), threading.Event()
+
+    def worker():
+        started.set()
+        call()
+        finished.set()
+
+    t = threading.Thread(target=worker)
+    t.start()
+    started.wait()
+    # This line runs before the worker finishes only if the call let go of the GIL.
+    ran_during_call = not finished.is_set()
+    t.join()
+    return ran_during_call

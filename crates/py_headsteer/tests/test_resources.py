@@ -3,14 +3,13 @@ long calls release the GIL."""
 
 import gc
 import os
-import sys
-import threading
 import tracemalloc
 
 import numpy as np
 import pytest
 
 import headsteer as hs
+from conftest import runs_alongside
 
 
 def rss_bytes():
@@ -83,15 +82,6 @@ def test_no_growth_of_the_python_heap(model, half_sitting):
     assert end - start < 100_000, f"traced Python memory grew by {end - start} bytes"
 
 
-@pytest.fixture
-def no_forced_switches():
-    """With a huge switch interval a thread gives the GIL away only when it releases it."""
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(1000.0)
-    yield
-    sys.setswitchinterval(old)
-
-
 def long_calls(model, half_sitting):
     """Calls that compute for tens of milliseconds with the GIL released: a window far longer
     than it takes the waiting thread to be scheduled, even on a loaded machine."""
@@ -109,24 +99,6 @@ def long_calls(model, half_sitting):
         "PreviewController.generate_walk": lambda: long_preview.generate_walk(steps),
         "WholeBodyIk.tick": lambda: ik.tick(q, base, ticks=1500),
     }
-
-
-def runs_alongside(call):
-    """Whether this thread got to run while `call` ran in another one."""
-    started, finished = threading.Event(), threading.Event()
-
-    def worker():
-        started.set()
-        call()
-        finished.set()
-
-    t = threading.Thread(target=worker)
-    t.start()
-    started.wait()
-    # This line runs before the worker finishes only if the call let go of the GIL.
-    ran_during_call = not finished.is_set()
-    t.join()
-    return ran_during_call
 
 
 @pytest.mark.parametrize("name", ["MinJerkFilter.run", "PreviewController.track", "PreviewController.generate_walk", "WholeBodyIk.tick"])

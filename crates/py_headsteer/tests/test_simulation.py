@@ -7,13 +7,12 @@ centre of mass; the combined CoP is the force-weighted mean of the feet's; the c
 inside the loop is open loop, so its plan equals the kinematic ``Controller``'s, bit for bit.
 """
 
-import sys
-import threading
 
 import numpy as np
 import pytest
 
 import headsteer as hs
+from conftest import runs_alongside
 
 G = 9.81
 DT = 0.005
@@ -274,27 +273,7 @@ def test_run_with_a_log(tmp_path):
     same(sim.run(cmds), out)
 
 
-def test_run_releases_the_gil():
+def test_run_releases_the_gil(no_forced_switches):
     sim = hs.Simulation()
     cmds = np.zeros((100, 6))
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(1000.0)  # the GIL changes hands only when released
-    try:
-        def attempt():
-            started, finished = threading.Event(), threading.Event()
-
-            def worker():
-                started.set()
-                sim.run(cmds)
-                finished.set()
-
-            t = threading.Thread(target=worker)
-            t.start()
-            started.wait()
-            ran_during_call = not finished.is_set()
-            t.join()
-            return ran_during_call
-
-        assert any(attempt() for _ in range(3))
-    finally:
-        sys.setswitchinterval(old)
+    assert any(runs_alongside(lambda: sim.run(cmds)) for _ in range(3))
