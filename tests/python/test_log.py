@@ -34,6 +34,15 @@ def headsteer_cmd():
     return [cargo, "run", "--quiet", "--manifest-path", str(ROOT / "Cargo.toml"), "--bin", "headsteer", "--"]
 
 
+def script_ticks(name):
+    """Ticks of a scenario script: its last row's time at 5 ms, read from the file itself."""
+    rows = [l for l in (ROOT / "scenarios" / f"{name}.csv").read_text().splitlines() if l.strip() and not l.startswith("#")]
+    return round(float(rows[-1].split(",")[0]) / 0.005)
+
+
+TICKS = script_ticks("look-under-table")
+
+
 @pytest.fixture(scope="module")
 def log_path(tmp_path_factory):
     path = tmp_path_factory.mktemp("log") / "look-under-table.mcap"
@@ -66,9 +75,10 @@ def test_structure(log_path):
             "/log": "foxglove.Log",
         }
         counts = {summary.channels[i].topic: n for i, n in summary.statistics.channel_message_counts.items()}
-        # 13 s at 5 ms: 2600 ticks, plus the initial state.
-        assert counts["/input/raw"] == 2600
-        assert counts["/controller/state"] == 2601
+        # One input and one state a tick, plus the initial state.
+        assert TICKS > 1000
+        assert counts["/input/raw"] == TICKS
+        assert counts["/controller/state"] == TICKS + 1
         meta = {m.name: m.metadata for m in reader.iter_metadata()}
         run = meta["headsteer.run"]
         assert run["scenario"] == "look-under-table"
@@ -109,7 +119,7 @@ def test_tf_names_every_urdf_link_and_times_are_simulated(log_path):
             stamp = tf[0]["timestamp"]
             assert stamp["sec"] * 10**9 + stamp["nsec"] == message.log_time
             n += 1
-        assert n == 2600 // 4 + 1
+        assert n == TICKS // 4 + 1
         last = -1
         for _, _, message in reader.iter_messages(topics=["/controller/state"]):
             s = json.loads(message.data)
