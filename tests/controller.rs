@@ -94,3 +94,62 @@ fn the_filter_lags_the_command() {
     let t = half_time.expect("filtered yaw reached half");
     assert!(t > 0.3 && t < 0.7, "half rise at {t} s");
 }
+
+/// The built-in robot whose steps are allowed no further than 0.25 m and never shortened:
+/// the paper's forward step (αx 0.15, αy 0.20, plus βx·Δx_head) is just out of reach.
+fn no_safe_step_config() -> Config {
+    let b = headsteer::wbik::builtin::hrp2c().unwrap();
+    let text = b.config.source.replace("[stepping]", "[stepping]\nmin_step_scale = 1.0");
+    let text = text.replace("max_reach = 0.32", "max_reach = 0.25");
+    assert!(text.contains("max_reach = 0.25"), "the hrp2c config sets max_reach");
+    let config = headsteer::wbik::RobotConfig::from_toml_str(&text, None).unwrap();
+    Config::from_robot(headsteer::wbik::Robot::from_parts(&b.urdf, config).unwrap()).unwrap()
+}
+
+#[test]
+fn with_no_safe_step_the_robot_recovers_to_half_sitting_facing_the_head() {
+    use headsteer::stepper::Phase;
+    let config = no_safe_step_config();
+    let (distance, limit) = (config.stepping.recovery_feet_distance, config.stepping.lean_limit);
+    let mut ctl = Controller::new(config).unwrap();
+    let start = ctl.state().clone();
+    // Look 30° to the left and push forward until the stepper gives up on stepping.
+    let mut recovering = None;
+    for k in 0..4000 {
+        let c = if recovering.is_some() {
+            Command::ZERO
+        } else if k < 300 {
+            Command::new([0.0, 0.0, 0.0, 0.0, 0.0, 0.4])
+        } else {
+            Command::new([1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        };
+        let s = ctl.tick(&c);
+        assert_eq!(s.failures, 0);
+        if s.phase == Phase::Recovering && recovering.is_none() {
+            recovering = Some((k, s.head.rotation.euler_angles().2));
+        }
+        if recovering.is_some() && s.phase == Phase::Steering {
+            break;
+        }
+    }
+    let (k, head_yaw) = recovering.expect("the stepper found no safe step and recovered");
+    let s = ctl.state();
+    println!(
+        "recovering from tick {k}, back at {:.2} s after {} steps; feet {:?}",
+        s.time, s.steps, s.feet
+    );
+    assert_eq!(s.phase, Phase::Steering, "the recovery was walked to its end");
+    assert!(s.steps > start.steps, "it stepped");
+    // Feet parallel, `recovery_feet_distance` apart, facing where the head looked.
+    let (l, r) = (s.feet.left, s.feet.right);
+    let apart = (l.position - r.position).xy().norm();
+    assert!((apart - distance).abs() < 0.01, "feet {apart} m apart");
+    assert!((l.yaw - r.yaw).abs() < 1e-6, "parallel: {} {}", l.yaw, r.yaw);
+    let facing = headsteer::zmp_preview::wrap_angle(l.yaw - head_yaw);
+    assert!(facing.abs() < 0.1, "facing {} rad off the head", facing);
+    assert!(head_yaw > 0.2, "the head had turned left ({head_yaw})");
+    // Back in half-sitting: the torso and legs as at the start, up to the turn of the waist.
+    assert!((s.com.z - start.com.z).abs() < 0.01, "CoM height {} vs {}", s.com.z, start.com.z);
+    let tilt = (s.base.rotation * nalgebra::Vector3::z()).z.acos();
+    assert!(tilt < limit / 4.0, "waist upright ({tilt} rad)");
+}
