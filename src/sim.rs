@@ -448,7 +448,7 @@ impl Simulation {
     /// Runs `commands` (one per control tick) and returns what happened at every tick, as
     /// columns (see [`Trajectory`]). Stops early at the first error.
     pub fn run(&mut self, commands: &[Command]) -> Result<Trajectory, SimulationError> {
-        let mut t = Trajectory::with_capacity(commands.len(), self.to_world.len());
+        let mut t = Trajectory::for_run(self, commands.len());
         for c in commands {
             self.tick(c)?;
             t.push(self, c);
@@ -507,7 +507,9 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    fn with_capacity(n: usize, nq: usize) -> Trajectory {
+    /// An empty trajectory for `sim`, with room for `n` ticks.
+    pub fn for_run(sim: &Simulation, n: usize) -> Trajectory {
+        let nq = sim.to_world.len();
         Trajectory {
             ticks: 0,
             joints: nq,
@@ -532,7 +534,9 @@ impl Trajectory {
         }
     }
 
-    fn push(&mut self, sim: &Simulation, command: &Command) {
+    /// Appends the tick `sim` has just run on `command` (what [`Simulation::run`] does after
+    /// each [`Simulation::tick`]).
+    pub fn push(&mut self, sim: &Simulation, command: &Command) {
         let m = sim.measurement();
         let o = sim.observation();
         let s = sim.state();

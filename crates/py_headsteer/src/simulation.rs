@@ -16,29 +16,6 @@ use crate::convert;
 use crate::errors;
 
 /// Appends the columns of `b` to those of `a` (both from the same simulation).
-fn append(a: &mut Trajectory, b: Trajectory) {
-    a.ticks += b.ticks;
-    a.joints = b.joints;
-    a.time.extend(b.time);
-    a.command.extend(b.command);
-    a.q_command.extend(b.q_command);
-    a.q.extend(b.q);
-    a.base_position.extend(b.base_position);
-    a.base_orientation.extend(b.base_orientation);
-    a.com.extend(b.com);
-    a.com_planned.extend(b.com_planned);
-    a.zmp_planned.extend(b.zmp_planned);
-    a.cop.extend(b.cop);
-    a.cop_feet.extend(b.cop_feet);
-    a.force.extend(b.force);
-    a.contact.extend(b.contact);
-    a.cop_margin.extend(b.cop_margin);
-    a.visible.extend(b.visible);
-    a.fell.extend(b.fell);
-    a.steps.extend(b.steps);
-    a.phase.extend(b.phase);
-}
-
 fn fall_text(r: &FallReason) -> String {
     match r {
         FallReason::BaseTooLow { height } => format!("base too low ({height:.3} m)"),
@@ -68,15 +45,14 @@ fn run_ticks(
         }
         None => None,
     };
-    let mut run = Run { traj: Trajectory::default(), refused: Vec::with_capacity(t) };
+    let mut run = Run { traj: Trajectory::for_run(sim, t), refused: Vec::with_capacity(t) };
     for k in 0..t {
         let mut axes = [0.0; 6];
         axes.copy_from_slice(&flat[k * 6..k * 6 + 6]);
         let cmd = Command::new(axes);
-        // One tick at a time through the Rust runner, so that each tick's `refused` and the
-        // log see the state of that tick.
-        let one = sim.run(std::slice::from_ref(&cmd))?;
-        append(&mut run.traj, one);
+        // Tick by tick, so that each tick's `refused` and the log see the state of that tick.
+        sim.tick(&cmd)?;
+        run.traj.push(sim, &cmd);
         run.refused.push(sim.state().refused);
         if let Some(l) = logger.as_mut() {
             l.log_tick(&cmd, sim.controller(), Some(&sim.sim_sample()))?;
