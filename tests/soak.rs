@@ -148,3 +148,43 @@ fn the_head_does_not_drag_the_waist_past_the_lean_limit() {
         assert!(ctl.state().steps > 0, "seed {seed} still steps");
     }
 }
+
+#[test]
+fn seed_96_keeps_its_knees_bent_and_stands() {
+    // Seed 96 fell in the 200-session soak at 11.06 s, before its first step: the head, back
+    // at its start height, was rolled, pitched and pushed back-left at once; the IK
+    // straightened the right knee to its URDF limit (the singular leg) with the left one bent,
+    // and the robot rolled off its right sole. hrp2c's `[ik_limits]` keep the knees at 15° or
+    // more. Kinematic world first: the controller's own plan, with and without the bound.
+    let config = Config::builtin().unwrap();
+    let dt = config.controller.dt;
+    let knees: Vec<usize> = ["RLEG_JOINT3", "LLEG_JOINT3"]
+        .iter()
+        .map(|k| config.robot.model.joint_index(k).unwrap())
+        .collect();
+    let lowest_knee = |config: &Config| {
+        let mut ctl = Controller::new(config.clone()).unwrap();
+        let user = RandomUser::new(96, DURATION, ctl.state());
+        let mut lowest = f64::INFINITY;
+        for k in 1..=(12.0 / dt) as usize {
+            let c = user.command(k as f64 * dt, ctl.state());
+            let s = ctl.tick(&c);
+            lowest = knees.iter().fold(lowest, |m, &j| m.min(s.q[j]));
+        }
+        lowest
+    };
+    let bound = 15f64.to_radians();
+    let with = lowest_knee(&config);
+    assert!(with >= bound - 1e-9, "a knee bent only {with} rad (IK limit {bound})");
+    let mut robot = config.robot.clone();
+    robot.config.ik_limits_deg.clear();
+    let without = lowest_knee(&Config::from_robot(robot).unwrap());
+    assert!(without < 0.1, "without the bound the knee still bent {without} rad");
+
+    // Rapier: the whole session, with its shoves, no fall.
+    let settings = SimulationSettings::for_config(&config).unwrap();
+    let r = soak::run_session(config, settings, 96, DURATION, true).unwrap();
+    assert!(r.fall_time_s.is_none(), "seed 96 fell at {:?}: {:?}", r.fall_time_s, r.fall);
+    assert!((r.duration_s - DURATION).abs() < 1e-9);
+    assert!(r.steps > 0);
+}

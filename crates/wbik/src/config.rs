@@ -41,6 +41,17 @@ pub struct FeetConfig {
     pub width: f64,
 }
 
+/// One entry of the `[ik_limits]` table: `JOINT = { lower = 10.0 }` (degrees); a side not
+/// given keeps the URDF's limit.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IkLimitDeg {
+    /// Lowest angle the IK allows, degrees.
+    pub lower: Option<f64>,
+    /// Highest angle the IK allows, degrees.
+    pub upper: Option<f64>,
+}
+
 #[derive(Deserialize)]
 struct RawConfig {
     name: String,
@@ -48,6 +59,8 @@ struct RawConfig {
     frames: FrameNames,
     #[serde(default)]
     half_sitting: BTreeMap<String, f64>,
+    #[serde(default)]
+    ik_limits: BTreeMap<String, IkLimitDeg>,
     feet: FeetConfig,
 }
 
@@ -62,6 +75,9 @@ pub struct RobotConfig {
     pub frames: FrameNames,
     /// Half-sitting joint angles by joint name, degrees (joints not listed are 0).
     pub half_sitting_deg: BTreeMap<String, f64>,
+    /// Joint position limits the IK keeps, tighter than the URDF's, by joint name:
+    /// degrees (the `[ik_limits]` table; joints not listed keep the URDF's).
+    pub ik_limits_deg: BTreeMap<String, IkLimitDeg>,
     /// Sole size.
     pub feet: FeetConfig,
     /// The whole TOML text, for the sections other crates own.
@@ -85,11 +101,21 @@ impl RobotConfig {
         if let Some((k, _)) = raw.half_sitting.iter().find(|(_, v)| !v.is_finite()) {
             return Err(ModelError::Config(format!("half_sitting.{k} is not a finite number")));
         }
+        if let Some((k, _)) = raw.ik_limits.iter().find(|(_, l)| {
+            !(l.lower.is_none_or(f64::is_finite)
+                && l.upper.is_none_or(f64::is_finite)
+                && l.lower.zip(l.upper).is_none_or(|(lo, hi)| lo < hi))
+        }) {
+            return Err(ModelError::Config(format!(
+                "ik_limits.{k}: lower and upper must be finite degrees with lower < upper"
+            )));
+        }
         Ok(RobotConfig {
             name: raw.name,
             urdf,
             frames: raw.frames,
             half_sitting_deg: raw.half_sitting,
+            ik_limits_deg: raw.ik_limits,
             feet: raw.feet,
             source: text.to_string(),
         })
@@ -121,7 +147,37 @@ impl RobotConfig {
                 model.bodies()[0].name
             )));
         }
+        self.ik_limits(model)?;
         self.half_sitting_q(model).map(|_| ())
+    }
+
+    /// The `[ik_limits]` as `(joint index, lower, upper)` in radians, checked: each joint
+    /// exists, its interval lies within the URDF limits and contains its half-sitting angle.
+    pub fn ik_limits(&self, model: &Model) -> Result<Vec<(usize, f64, f64)>, ModelError> {
+        let mut out = Vec::with_capacity(self.ik_limits_deg.len());
+        for (name, lim) in &self.ik_limits_deg {
+            let i = model.joint_index(name).map_err(|_| {
+                ModelError::Config(format!("ik_limits names unknown joint '{name}'"))
+            })?;
+            let l = model.joints()[i].limits;
+            let lo = lim.lower.map_or(l.lower, f64::to_radians);
+            let hi = lim.upper.map_or(l.upper, f64::to_radians);
+            if lo < l.lower || hi > l.upper || lo >= hi {
+                return Err(ModelError::Config(format!(
+                    "ik_limits.{name} is empty or leaves the URDF limits [{:.1}°, {:.1}°]",
+                    l.lower.to_degrees(),
+                    l.upper.to_degrees()
+                )));
+            }
+            let hs = self.half_sitting_deg.get(name).copied().unwrap_or(0.0).to_radians();
+            if !(hs >= lo && hs <= hi) {
+                return Err(ModelError::Config(format!(
+                    "ik_limits.{name} does not contain the half-sitting angle"
+                )));
+            }
+            out.push((i, lo, hi));
+        }
+        Ok(out)
     }
 
     /// Half-sitting joint positions (rad), in q order.

@@ -15,7 +15,7 @@ mod model;
 pub mod builtin;
 pub mod ik;
 
-pub use config::{FeetConfig, FrameNames, Robot, RobotConfig};
+pub use config::{FeetConfig, FrameNames, IkLimitDeg, Robot, RobotConfig};
 pub use error::ModelError;
 pub use kinematics::Data;
 pub use model::{Body, Frame, FrameId, Joint, JointKind, JointLimits, Model, Pose};

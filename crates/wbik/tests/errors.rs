@@ -192,6 +192,12 @@ width = 0.1
     let cfg = RobotConfig::from_toml_str(good, None).unwrap();
     cfg.validate(&model).unwrap();
     assert!((cfg.half_sitting_q(&model).unwrap()[0] - 10f64.to_radians()).abs() < 1e-15);
+    assert!(cfg.ik_limits(&model).unwrap().is_empty());
+    // `[ik_limits]`: degrees in, radians out; a side not given keeps the URDF's.
+    let narrowed = format!("{good}[ik_limits]\nj = {{ lower = 5.0 }}\n");
+    let cfg = RobotConfig::from_toml_str(&narrowed, None).unwrap();
+    cfg.validate(&model).unwrap();
+    assert_eq!(cfg.ik_limits(&model).unwrap(), vec![(0, 5f64.to_radians(), 1.0)]);
     let cases = [
         (good.replace("j = 10.0", "j = 90.0"), "outside the joint limits"),
         (good.replace("j = 10.0", "k = 1.0"), "unknown joint 'k'"),
@@ -202,6 +208,12 @@ width = 0.1
         (good.replace("width = 0.1", "width = 0.1\nheight = 3"), "height"),
         (good.replace("j = 10.0", "j = nan"), "finite"),
         ("name = ".to_string(), ""),
+        (format!("{good}[ik_limits]\nj = {{ lower = 20.0 }}\n"), "half-sitting"),
+        (format!("{good}[ik_limits]\nj = {{ lower = -80.0 }}\n"), "URDF limits"),
+        (format!("{good}[ik_limits]\nk = {{ lower = 0.0 }}\n"), "unknown joint 'k'"),
+        (format!("{good}[ik_limits]\nj = {{ lower = 5.0, upper = 2.0 }}\n"), "lower < upper"),
+        (format!("{good}[ik_limits]\nj = {{ lower = nan }}\n"), "finite"),
+        (format!("{good}[ik_limits]\nj = {{ low = 5.0 }}\n"), "low"),
     ];
     for (text, needle) in cases {
         let r = RobotConfig::from_toml_str(&text, None).and_then(|c| c.validate(&model));

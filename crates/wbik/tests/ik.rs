@@ -251,3 +251,59 @@ fn head_reach_with_com_pinned_bounds_the_safe_circle() {
         assert!(*r < 0.45, "reach {r} m at {deg}° is implausibly far with the CoM pinned");
     }
 }
+
+#[test]
+fn ik_limits_keep_the_knees_bent_when_the_com_is_pulled_up() {
+    // A CoM target 0.2 m above half-sitting is out of reach: the legs straighten as far as
+    // the IK lets them. hrp2c's `[ik_limits]` keep the knees at 15° or more; without them the
+    // knees go almost straight (below 3°), the singular leg.
+    let knees = ["RLEG_JOINT3", "LLEG_JOINT3"];
+    let straighten = |robot: &Robot| -> Vec<f64> {
+        let (mut base, mut q) = robot.config.half_sitting(&robot.model).unwrap();
+        let mut stack =
+            PaperStack::new(robot, &base, &q, IkSettings::default(), &StackSettings::default())
+                .unwrap();
+        let mut probe = Probe::new(robot);
+        let (_, _, _, com0) = probe.eval(robot, &base, &q);
+        stack.set_com_height(Some(com0.z + 0.2));
+        let ids: Vec<usize> = knees.iter().map(|k| robot.model.joint_index(k).unwrap()).collect();
+        let mut lowest = vec![f64::INFINITY; 2];
+        for _ in 0..2000 {
+            stack.ik.tick(&mut base, &mut q).unwrap();
+            for (l, &j) in lowest.iter_mut().zip(&ids) {
+                *l = l.min(q[j]);
+            }
+        }
+        lowest
+    };
+    let robot = builtin::hrp2c().unwrap();
+    let bound = 15f64.to_radians();
+    for (k, lowest) in knees.iter().zip(straighten(&robot)) {
+        assert!(lowest >= bound - 1e-9, "{k} went to {lowest} rad, below the IK limit {bound}");
+        assert!(lowest < bound + 1e-3, "{k} stopped at {lowest} rad, short of the IK limit");
+    }
+    let mut free = robot.clone();
+    free.config.ik_limits_deg.clear();
+    for (k, lowest) in knees.iter().zip(straighten(&free)) {
+        assert!(lowest < 0.05, "without [ik_limits] {k} only reached {lowest} rad");
+    }
+}
+
+#[test]
+fn position_limits_must_narrow_the_model_limits() {
+    let Setup { robot, mut stack, .. } = setup(Method::NullSpace);
+    let j = robot.model.joint_index("RLEG_JOINT3").unwrap();
+    let l = robot.model.joints()[j].limits;
+    for (lo, hi) in
+        [(l.lower - 0.1, l.upper), (l.lower, l.upper + 0.1), (1.0, 0.5), (f64::NAN, 1.0)]
+    {
+        assert!(matches!(stack.ik.set_position_limits(j, lo, hi), Err(IkError::Task(_))));
+    }
+    assert!(stack.ik.set_position_limits(robot.model.nq(), 0.0, 1.0).is_err());
+    let before = stack.ik.position_limits().to_vec();
+    stack.ik.set_position_limits(j, 0.5, 1.0).unwrap();
+    assert_eq!(stack.ik.position_limits()[j], (0.5, 1.0));
+    for (k, (a, b)) in before.iter().zip(stack.ik.position_limits()).enumerate() {
+        assert!(k == j || a == b, "joint {k} changed");
+    }
+}

@@ -130,6 +130,10 @@ impl IkSettings {
     }
 }
 
+fn model_limits(model: &Model) -> Vec<(f64, f64)> {
+    model.joints().iter().map(|j| (j.limits.lower, j.limits.upper)).collect()
+}
+
 /// Errors of the IK.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum IkError {
@@ -285,6 +289,9 @@ pub struct WholeBodyIk {
     /// `1/sqrt(w)` per generalised velocity: the levels are solved in `u = v / scale`, where
     /// the weighted norm `Σ w v²` of the damping terms becomes the plain norm.
     scale: Vec<f64>,
+    /// Position limits (lower, upper) per joint the IK keeps: the model's, or tighter ones
+    /// from [`WholeBodyIk::set_position_limits`].
+    limits: Vec<(f64, f64)>,
 }
 
 impl WholeBodyIk {
@@ -296,7 +303,6 @@ impl WholeBodyIk {
         Ok(WholeBodyIk {
             data: Data::new(&model),
             ws: Workspace::new(n, 1),
-            model,
             settings,
             levels: Vec::new(),
             tasks: Vec::new(),
@@ -305,6 +311,8 @@ impl WholeBodyIk {
             problem: DenseQp::default(),
             reports: Vec::new(),
             scale: vec![1.0; n],
+            limits: model_limits(&model),
+            model,
         })
     }
 
@@ -339,6 +347,40 @@ impl WholeBodyIk {
             *s = 1.0 / w.sqrt();
         }
         Ok(())
+    }
+
+    /// Narrows joint `joint`'s position limits for the IK to `[lower, upper]` (rad or m),
+    /// which must lie within the model's limits: a controller keeps joints away from a
+    /// singularity the hardware allows (a straight knee) this way. The model is unchanged.
+    pub fn set_position_limits(
+        &mut self,
+        joint: usize,
+        lower: f64,
+        upper: f64,
+    ) -> Result<(), IkError> {
+        let Some(j) = self.model.joints().get(joint) else {
+            return Err(IkError::Task(format!("position limits: no joint {joint}")));
+        };
+        let l = j.limits;
+        if !(lower.is_finite() && upper.is_finite() && lower < upper) {
+            return Err(IkError::Task(format!(
+                "position limits of '{}': [{lower}, {upper}] is not an interval",
+                j.name
+            )));
+        }
+        if lower < l.lower || upper > l.upper {
+            return Err(IkError::Task(format!(
+                "position limits of '{}': [{lower}, {upper}] leaves the model's [{}, {}]",
+                j.name, l.lower, l.upper
+            )));
+        }
+        self.limits[joint] = (lower, upper);
+        Ok(())
+    }
+
+    /// The position limits the IK keeps for each joint, `(lower, upper)`.
+    pub fn position_limits(&self) -> &[(f64, f64)] {
+        &self.limits
     }
 
     /// Sets how many rounds of adding violated bound rows precede using them all.
@@ -543,14 +585,14 @@ impl WholeBodyIk {
             ws.ub[i] = f64::INFINITY;
         }
         for (j, joint) in self.model.joints().iter().enumerate() {
-            let l = joint.limits;
-            let vmax = l.velocity * vs;
+            let (lower, upper) = self.limits[j];
+            let vmax = joint.limits.velocity * vs;
             let spent = ws.spent[6 + j];
-            let mut lo = (-vmax - spent).max(xi * (l.lower - q[j]) / dt);
-            let mut hi = (vmax - spent).min(xi * (l.upper - q[j]) / dt);
+            let mut lo = (-vmax - spent).max(xi * (lower - q[j]) / dt);
+            let mut hi = (vmax - spent).min(xi * (upper - q[j]) / dt);
             if lo > hi {
                 // Outside the limits: move back inside as fast as allowed.
-                if q[j] < l.lower {
+                if q[j] < lower {
                     lo = lo.min(vmax - spent).max(0.0);
                     hi = lo;
                 } else {

@@ -113,6 +113,9 @@ impl PaperStack {
         // Re-project feet and CoM (then the feet once more, see `correction_levels`).
         let settings = IkSettings { correction_levels: 2, ..settings };
         let mut ik = WholeBodyIk::new(model.clone(), settings)?;
+        for (j, lo, hi) in robot.config.ik_limits(&model)? {
+            ik.set_position_limits(j, lo, hi)?;
+        }
         let mut weights = vec![1.0; model.nv()];
         for (j, w) in weights[6..].iter_mut().enumerate() {
             let moves = |f| model.support(f).contains(&j);
