@@ -5,7 +5,8 @@
 //!   and figures go to `out/` (or DIR).
 //! - `headsteer run --scenario NAME [--world kinematic|rapier] [--model URDF --config TOML]
 //!   [--json] [--log FILE.mcap]`
-//! - `headsteer soak [--sessions N] [--duration S] [--seed K] [--threads T] [--no-pushes]`:
+//! - `headsteer soak [--sessions N] [--duration S] [--seed K] [--threads T] [--no-pushes]
+//!   [--paper-steps]`:
 //!   seeded random steering sessions in the Rapier world; falls, worst CoP margin, time.
 //! - `headsteer replay FILE.mcap`: re-runs a logged run (kinematic or Rapier world) and checks
 //!   every state bit for bit.
@@ -111,6 +112,10 @@ enum Cmd {
         /// No shoves on the base (steering only).
         #[arg(long)]
         no_pushes: bool,
+        /// One step size, as in the paper (`min_step_scale = 1`): a step that fails its
+        /// checks is not shortened, so the robot recovers to half-sitting instead.
+        #[arg(long)]
+        paper_steps: bool,
         #[command(flatten)]
         robot: RobotArgs,
     },
@@ -523,10 +528,13 @@ fn main() -> ExitCode {
     let result: CliResult<()> = match cli.command {
         None => demo(Path::new("out"), World::Rapier),
         Some(Cmd::Demo { out, world }) => demo(&out, world),
-        Some(Cmd::Soak { sessions, duration, seed, threads, no_pushes, robot }) => {
-            load_config(&robot)
-                .map_err(Into::into)
-                .and_then(|c| soak_command(c, sessions, duration, seed, threads, !no_pushes))
+        Some(Cmd::Soak { sessions, duration, seed, threads, no_pushes, paper_steps, robot }) => {
+            load_config(&robot).map_err(Into::into).and_then(|mut c| {
+                if paper_steps {
+                    c.stepping.min_step_scale = 1.0;
+                }
+                soak_command(c, sessions, duration, seed, threads, !no_pushes)
+            })
         }
         Some(Cmd::Replay { file }) => {
             replay::replay_file(&file).map(|r| println!("{r}")).map_err(Into::into)

@@ -188,3 +188,32 @@ fn seed_96_keeps_its_knees_bent_and_stands() {
     assert!((r.duration_s - DURATION).abs() < 1e-9);
     assert!(r.steps > 0);
 }
+
+#[test]
+fn with_the_papers_single_step_size_shoves_force_recoveries_and_none_falls() {
+    // hrp2c shortens a step that fails its checks (down to a quarter of it) before giving up,
+    // so the soak above hardly ever recovers. With one step size, as in the paper
+    // (`min_step_scale = 1`), random steering and shoves leave the stepper without a safe step
+    // now and then: the robot returns to half-sitting (feet 20 cm apart, facing the head) and
+    // must not fall doing it.
+    let mut config = Config::builtin().unwrap();
+    config.stepping.min_step_scale = 1.0;
+    let settings = SimulationSettings::for_config(&config).unwrap();
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(2, 4);
+    let plan = SoakSettings::default().sessions(4).duration(DURATION).threads(threads);
+    let reports = soak::run_soak(&config, &settings, &plan, |r| println!("{r:?}")).unwrap();
+    let s = SoakSummary::of(&reports);
+    println!("{s:#?}");
+    for r in &reports {
+        assert!(
+            r.fall_time_s.is_none(),
+            "seed {} fell at {:?}: {:?}",
+            r.seed,
+            r.fall_time_s,
+            r.fall
+        );
+        assert!((r.duration_s - DURATION).abs() < 1e-9);
+        assert_eq!(r.failures, 0, "seed {}: IK or stepper failures", r.seed);
+    }
+    assert!(s.recoveries >= 2, "{} recoveries in {} sessions", s.recoveries, s.sessions);
+}
