@@ -1,7 +1,9 @@
 //! The soak: seeded random steering on all six axes (pushes of the head far beyond the safe
 //! circle that force steps, turns, looking around, lowering the head) and shoves on the base,
 //! 20 sessions of 60 s simulated time in the Rapier world, spread over the cores, with no
-//! fall. `headsteer soak --sessions 200` is the long version (results in docs/rapier.md).
+//! fall; seed 96 of the long soak, which once straightened a knee and fell; and sessions with
+//! the paper's single step size, in which shoves force recoveries. `headsteer soak --sessions
+//! 200` is the long version (results in docs/rapier.md).
 
 use headsteer::sim::soak::{
     self, MAX_CROUCH, MAX_PUSH, RandomUser, SessionReport, SoakSettings, SoakSummary, SplitMix64,
@@ -179,7 +181,8 @@ fn seed_96_keeps_its_knees_bent_and_stands() {
     let mut robot = config.robot.clone();
     robot.config.ik_limits_deg.clear();
     let without = lowest_knee(&Config::from_robot(robot).unwrap());
-    assert!(without < 0.1, "without the bound the knee still bent {without} rad");
+    println!("lowest knee: {with} rad with the bound, {without} rad without");
+    assert!(without < 0.0, "without the bound the knee still bent {without} rad");
 
     // Rapier: the whole session, with its shoves, no fall.
     let settings = SimulationSettings::for_config(&config).unwrap();
