@@ -363,8 +363,9 @@ fn soak_command(
         .max(1);
     let settings = SimulationSettings::for_config(&config)?;
     println!(
-        "headsteer soak: {sessions} sessions of {duration} s of random steering{} in the Rapier world, {threads} threads",
-        if pushes { " and shoves" } else { "" }
+        "headsteer soak: {sessions} sessions of {duration} s of random steering{} in the Rapier world{}, {threads} threads",
+        if pushes { " and shoves" } else { "" },
+        if config.stepping.min_step_scale >= 1.0 { ", one step size" } else { "" }
     );
     // Wall time is measured around the sessions, never inside the control loop.
     let start = std::time::Instant::now();

@@ -77,6 +77,15 @@ fn bad_input_is_one_line_and_non_zero() {
         &["run", "--scenario", "turn-on-spot", "--model", urdf, "--config", cfg.to_str().unwrap()],
         "max_linear_speed",
     );
+    let knee = "RLEG_JOINT3 = { lower = 15.0 }";
+    assert!(good.contains(knee));
+    std::fs::write(&cfg, good.replace(knee, "RLEG_JOINT3 = { lower = 60.0 }")).unwrap();
+    fails_with_one_line(
+        &["run", "--scenario", "turn-on-spot", "--model", urdf, "--config", cfg.to_str().unwrap()],
+        "ik_limits.RLEG_JOINT3",
+    );
+    fails_with_one_line(&["soak", "--sessions", "0"], "--sessions");
+    fails_with_one_line(&["soak", "--duration", "nan"], "--duration");
     let bad_urdf = dir.join("bad.urdf");
     std::fs::write(&bad_urdf, "<robot name=\"x\"><link name=\"a\"></robot>").unwrap();
     std::fs::write(&cfg, &good).unwrap();
@@ -92,4 +101,25 @@ fn bad_input_is_one_line_and_non_zero() {
         ],
         "URDF",
     );
+}
+
+#[test]
+fn soak_reports_its_sessions() {
+    let out = headsteer(&[
+        "soak",
+        "--sessions",
+        "2",
+        "--duration",
+        "0.5",
+        "--seed",
+        "5",
+        "--threads",
+        "1",
+        "--paper-steps",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("one step size"), "{text}");
+    assert!(text.contains("seed      5:") && text.contains("seed      6:"), "{text}");
+    assert!(text.contains("2 sessions, 1 s simulated: 0 falls"), "{text}");
 }
