@@ -381,11 +381,12 @@ fn soak_command(
             _ => "no fall".to_string(),
         };
         println!(
-            "seed {:>6}: {:5.1} s, {:>3} steps, {:>2} shoves, min CoP margin {:6.3} m at {:5.1} s, max tilt {:4.1}°, {outcome}",
+            "seed {:>6}: {:5.1} s, {:>3} steps, {:>2} shoves, {} recoveries, min CoP margin {:6.3} m at {:5.1} s, max tilt {:4.1}°, {outcome}",
             r.seed,
             r.duration_s,
             r.steps,
             r.pushes,
+            r.recoveries,
             r.min_cop_margin_m,
             r.min_cop_margin_time_s,
             r.max_tilt_rad.to_degrees()
