@@ -14,6 +14,13 @@ use headsteer::{Config, Controller, SimulationSettings};
 const SESSIONS: usize = 20;
 const DURATION: f64 = 60.0;
 
+/// No fall, the whole `DURATION`, no IK or stepper failure.
+fn assert_stood_the_whole_session(r: &SessionReport) {
+    assert!(r.fall_time_s.is_none(), "seed {} fell at {:?}: {:?}", r.seed, r.fall_time_s, r.fall);
+    assert!((r.duration_s - DURATION).abs() < 1e-9, "seed {} ran {} s", r.seed, r.duration_s);
+    assert_eq!(r.failures, 0, "seed {}: IK or stepper failures", r.seed);
+}
+
 #[test]
 fn twenty_random_minutes_without_a_fall() {
     let config = Config::builtin().unwrap();
@@ -32,15 +39,7 @@ fn twenty_random_minutes_without_a_fall() {
     assert_eq!(reports.len(), SESSIONS);
     for (k, r) in reports.iter().enumerate() {
         assert_eq!(r.seed, 1 + k as u64, "reports in seed order");
-        assert!(
-            r.fall_time_s.is_none(),
-            "seed {} fell at {:?}: {:?}",
-            r.seed,
-            r.fall_time_s,
-            r.fall
-        );
-        assert!((r.duration_s - DURATION).abs() < 1e-9, "seed {} ran {} s", r.seed, r.duration_s);
-        assert_eq!(r.failures, 0, "seed {}: IK or stepper failures", r.seed);
+        assert_stood_the_whole_session(r);
         // Both feet stay on the ground or one foot carries the robot: the measured CoP is
         // never on an edge for long enough to matter (a fall would be reported).
         assert!(r.min_cop_margin_m.is_finite() || r.min_cop_margin_m == f64::NEG_INFINITY);
@@ -187,8 +186,7 @@ fn seed_96_keeps_its_knees_bent_and_stands() {
     // Rapier: the whole session, with its shoves, no fall.
     let settings = SimulationSettings::for_config(&config).unwrap();
     let r = soak::run_session(config, settings, 96, DURATION, true).unwrap();
-    assert!(r.fall_time_s.is_none(), "seed 96 fell at {:?}: {:?}", r.fall_time_s, r.fall);
-    assert!((r.duration_s - DURATION).abs() < 1e-9);
+    assert_stood_the_whole_session(&r);
     assert!(r.steps > 0);
 }
 
@@ -208,15 +206,7 @@ fn with_the_papers_single_step_size_shoves_force_recoveries_and_none_falls() {
     let s = SoakSummary::of(&reports);
     println!("{s:#?}");
     for r in &reports {
-        assert!(
-            r.fall_time_s.is_none(),
-            "seed {} fell at {:?}: {:?}",
-            r.seed,
-            r.fall_time_s,
-            r.fall
-        );
-        assert!((r.duration_s - DURATION).abs() < 1e-9);
-        assert_eq!(r.failures, 0, "seed {}: IK or stepper failures", r.seed);
+        assert_stood_the_whole_session(r);
     }
     assert!(s.recoveries >= 2, "{} recoveries in {} sessions", s.recoveries, s.sessions);
 }
