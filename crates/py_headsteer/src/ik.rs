@@ -196,6 +196,31 @@ impl WholeBodyIk {
         Ok(())
     }
 
+    /// Narrows the position limits the IK keeps for joint ``name`` to ``[lower, upper]`` (rad
+    /// or m), which must lie within the URDF's. The robot config's ``[ik_limits]`` are applied
+    /// at construction (``hrp2c`` keeps its knees at 15° or more). Raises ``ModelError`` for
+    /// an unknown joint, ``ValueError`` for an interval that is empty, not finite or outside
+    /// the URDF limits; the limits are then unchanged.
+    fn set_position_limits(&mut self, name: &str, lower: f64, upper: f64) -> PyResult<()> {
+        let j = self.stack.ik.model().joint_index(name).map_err(errors::model)?;
+        self.stack
+            .ik
+            .set_position_limits(j, lower, upper)
+            .map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// The position limits the IK keeps, in ``q`` order: a dict of ``(nq,)`` arrays ``lower``
+    /// and ``upper`` (rad or m), the URDF's narrowed by ``[ik_limits]`` and
+    /// ``set_position_limits``.
+    #[getter]
+    fn position_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let limits = self.stack.ik.position_limits();
+        let d = PyDict::new(py);
+        d.set_item("lower", convert::array1(py, &limits.iter().map(|l| l.0).collect::<Vec<_>>()))?;
+        d.set_item("upper", convert::array1(py, &limits.iter().map(|l| l.1).collect::<Vec<_>>()))?;
+        Ok(d)
+    }
+
     /// Runs ``ticks`` IK ticks (each solves the hierarchy at the current configuration and
     /// integrates over ``dt``) from ``(q, base)`` with the current targets, and returns the new
     /// ``(q, base)`` as new arrays. Releases the GIL. On error (``SolverError``,

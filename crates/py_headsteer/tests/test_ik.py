@@ -162,3 +162,34 @@ def test_ik_errors(model, half_sitting):
         hs.WholeBodyIk(model, method="pinv")
     assert issubclass(hs.SolverError, hs.HeadsteerError)
     assert hs.WholeBodyIK is hs.WholeBodyIk
+
+
+def test_position_limits_keep_the_knees_bent(model, half_sitting):
+    # hrp2c's [ik_limits] keep both knees at 15° or more; elsewhere the URDF's limits hold.
+    q0, b0 = half_sitting
+    ik = hs.WholeBodyIk(model)
+    urdf = model.joint_limits
+    lim = ik.position_limits
+    knees = [model.joint_names.index(k) for k in ("RLEG_JOINT3", "LLEG_JOINT3")]
+    others = np.ones(model.nq, dtype=bool)
+    others[knees] = False
+    assert np.allclose(lim["lower"][knees], np.radians(15.0), atol=1e-12)
+    assert np.array_equal(lim["upper"], urdf["upper"])
+    assert np.array_equal(lim["lower"][others], urdf["lower"][others])
+    # A CoM target out of reach above straightens the legs as far as the IK allows.
+    ik.set_com_height(model.com(q0, b0)[2] + 0.2)
+    q, b = ik.tick(q0, b0, ticks=1500)
+    assert np.all(q[knees] >= np.radians(15.0) - 1e-9)
+    assert np.all(q[knees] < np.radians(15.0) + 1e-3)
+    # A tighter bound on one knee, set from Python, stops that knee there.
+    ik.set_position_limits("RLEG_JOINT3", np.radians(30.0), urdf["upper"][knees[0]])
+    q, b = ik.tick(q, b, ticks=1500)
+    assert abs(q[knees[0]] - np.radians(30.0)) < 1e-3
+    assert q[knees[1]] < np.radians(15.0) + 1e-3
+    with pytest.raises(hs.ModelError, match="NO_SUCH_JOINT"):
+        ik.set_position_limits("NO_SUCH_JOINT", 0.0, 1.0)
+    with pytest.raises(ValueError, match="leaves the model"):
+        ik.set_position_limits("RLEG_JOINT3", -1.0, 1.0)
+    with pytest.raises(ValueError, match="not an interval"):
+        ik.set_position_limits("RLEG_JOINT3", 1.0, 0.5)
+    assert abs(ik.position_limits["lower"][knees[0]] - np.radians(30.0)) < 1e-12

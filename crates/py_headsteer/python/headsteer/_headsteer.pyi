@@ -25,6 +25,10 @@ class JointLimits(TypedDict):
     velocity: F64
     effort: F64
 
+class PositionLimits(TypedDict):
+    lower: F64
+    upper: F64
+
 class RobotModel:
     """URDF robot on a floating base, with an optional robot config (TOML)."""
 
@@ -205,6 +209,10 @@ class WholeBodyIk:
     def set_sole_target(self, left: bool, pose: ArrayIn) -> None: ...
     def set_waist_yaw(self, yaw: float) -> None: ...
     def set_posture(self, q: ArrayIn) -> None: ...
+    def set_position_limits(self, name: str, lower: float, upper: float) -> None:
+        """Narrows the IK's limits of one joint (rad or m), within the URDF's."""
+    @property
+    def position_limits(self) -> PositionLimits: ...
     def tick(self, q: ArrayIn, base: ArrayIn, ticks: int = 1) -> tuple[F64, F64]:
         """New (q, base) after `ticks` ticks; releases the GIL."""
     def solve(self, q: ArrayIn, base: ArrayIn) -> F64: ...
