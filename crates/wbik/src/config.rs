@@ -162,7 +162,10 @@ impl RobotConfig {
             let l = model.joints()[i].limits;
             let lo = lim.lower.map_or(l.lower, f64::to_radians);
             let hi = lim.upper.map_or(l.upper, f64::to_radians);
-            if lo < l.lower || hi > l.upper || lo >= hi {
+            // A URDF limit written again in degrees may round just outside it: 1 nrad of slack.
+            let outside = lo < l.lower - 1e-9 || hi > l.upper + 1e-9;
+            let (lo, hi) = (lo.max(l.lower), hi.min(l.upper));
+            if outside || lo >= hi {
                 return Err(ModelError::Config(format!(
                     "ik_limits.{name} is empty or leaves the URDF limits [{:.1}°, {:.1}°]",
                     l.lower.to_degrees(),

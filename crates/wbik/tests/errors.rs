@@ -198,6 +198,10 @@ width = 0.1
     let cfg = RobotConfig::from_toml_str(&narrowed, None).unwrap();
     cfg.validate(&model).unwrap();
     assert_eq!(cfg.ik_limits(&model).unwrap(), vec![(0, 5f64.to_radians(), 1.0)]);
+    // The URDF limit (1 rad) written in degrees, rounded up: within 1 nrad, taken as the limit.
+    let edge = format!("{good}[ik_limits]\nj = {{ lower = 5.0, upper = 57.2957795131 }}\n");
+    let cfg = RobotConfig::from_toml_str(&edge, None).unwrap();
+    assert_eq!(cfg.ik_limits(&model).unwrap(), vec![(0, 5f64.to_radians(), 1.0)]);
     let cases = [
         (good.replace("j = 10.0", "j = 90.0"), "outside the joint limits"),
         (good.replace("j = 10.0", "k = 1.0"), "unknown joint 'k'"),
