@@ -98,12 +98,10 @@ fn the_filter_lags_the_command() {
 /// The built-in robot whose steps are allowed no further than 0.25 m and never shortened:
 /// the paper's forward step (αx 0.15, αy 0.20, plus βx·Δx_head) is just out of reach.
 fn no_safe_step_config() -> Config {
-    let b = headsteer::wbik::builtin::hrp2c().unwrap();
-    let text = b.config.source.replace("[stepping]", "[stepping]\nmin_step_scale = 1.0");
-    let text = text.replace("max_reach = 0.32", "max_reach = 0.25");
-    assert!(text.contains("max_reach = 0.25"), "the hrp2c config sets max_reach");
-    let config = headsteer::wbik::RobotConfig::from_toml_str(&text, None).unwrap();
-    Config::from_robot(headsteer::wbik::Robot::from_parts(&b.urdf, config).unwrap()).unwrap()
+    let mut config = Config::builtin().unwrap();
+    config.stepping.min_step_scale = 1.0;
+    config.stepping.max_reach = 0.25;
+    config
 }
 
 #[test]

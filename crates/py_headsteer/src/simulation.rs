@@ -15,7 +15,6 @@ use crate::controller::{PHASES, load_config, phase_code};
 use crate::convert;
 use crate::errors;
 
-/// Appends the columns of `b` to those of `a` (both from the same simulation).
 fn fall_text(r: &FallReason) -> String {
     match r {
         FallReason::BaseTooLow { height } => format!("base too low ({height:.3} m)"),
