@@ -17,7 +17,7 @@ fn jumping_command(k: usize) -> [f64; 6] {
 }
 
 fn filter(discretization: Discretization, horizon: Horizon) -> MinJerkFilter {
-    let settings = FilterSettings::default().discretization(discretization).horizon(horizon);
+    let settings = FilterSettings { discretization, horizon, ..Default::default() };
     MinJerkFilter::new(settings).expect("default settings are valid")
 }
 

@@ -24,11 +24,11 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 use headsteer::sim::soak;
 use headsteer::{
-    Config, ControllerError, LogSettings, Scenario, SimulationSettings, Summary, plot, replay,
-    run_kinematic, run_kinematic_logged, run_rapier, run_rapier_logged,
+    Config, ControllerError, Scenario, SimulationSettings, Summary, World, plot, replay,
+    run_scenario,
 };
 use headsteer::{live, mouse};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
@@ -38,23 +38,6 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 struct Cli {
     #[command(subcommand)]
     command: Option<Cmd>,
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum World {
-    /// The robot follows the controller's configuration exactly.
-    Kinematic,
-    /// A Rapier multibody driven by joint names, with the stabilizer (crates/sim_rapier).
-    Rapier,
-}
-
-/// The worlds `headsteer live` can drive.
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum LiveWorldArg {
-    /// The robot follows the controller's configuration exactly.
-    Kinematic,
-    /// The controller drives the Rapier world (physics, contacts, falls).
-    Rapier,
 }
 
 #[derive(clap::Args, Clone)]
@@ -147,7 +130,7 @@ enum Cmd {
     Live {
         /// The world the controller drives.
         #[arg(long, value_enum, default_value = "kinematic")]
-        world: LiveWorldArg,
+        world: World,
         #[command(flatten)]
         robot: RobotArgs,
         /// Record the run into this MCAP file (`headsteer replay` checks a kinematic one).
@@ -229,17 +212,8 @@ fn run_one(
     world: World,
     bar: ProgressBar,
 ) -> CliResult<Summary> {
-    let set = |f: f64| bar.set_position((f * 1000.0) as u64);
-    let summary = match (world, log) {
-        (World::Kinematic, None) => run_kinematic(config, scenario, set)?.0,
-        (World::Kinematic, Some(path)) => {
-            run_kinematic_logged(config, scenario, path, LogSettings::default(), set)?.0
-        }
-        (World::Rapier, None) => run_rapier(config, scenario, set)?.0,
-        (World::Rapier, Some(path)) => {
-            run_rapier_logged(config, scenario, path, LogSettings::default(), set)?.0
-        }
-    };
+    let summary =
+        run_scenario(config, scenario, world, log, |f| bar.set_position((f * 1000.0) as u64))?;
     bar.finish_and_clear();
     Ok(summary)
 }
@@ -369,12 +343,13 @@ fn soak_command(
     );
     // Wall time is measured around the sessions, never inside the control loop.
     let start = std::time::Instant::now();
-    let plan = soak::SoakSettings::default()
+    let plan = soak::SoakSettings::builder()
         .first_seed(first_seed)
         .sessions(sessions)
         .duration(duration)
         .pushes(pushes)
-        .threads(threads);
+        .threads(threads)
+        .build()?;
     let reports = soak::run_soak(&config, &settings, &plan, |r| {
         let outcome = match (&r.fall_time_s, &r.fall) {
             (Some(t), Some(why)) => format!("FELL at {t:.3} s: {why}"),
@@ -440,7 +415,7 @@ fn model_summary(config: &Config) -> Result<(), ControllerError> {
 }
 
 fn run_live(
-    world: LiveWorldArg,
+    world: World,
     robot: &RobotArgs,
     log: Option<PathBuf>,
     duration: Option<f64>,
@@ -448,12 +423,12 @@ fn run_live(
     json: bool,
 ) -> CliResult<()> {
     let config = load_config(robot)?;
-    let world = match world {
-        LiveWorldArg::Kinematic => live::WorldKind::Kinematic,
-        LiveWorldArg::Rapier => live::WorldKind::Rapier,
-    };
-    let settings =
-        live::LiveSettings::default().prefix(prefix).world(world).duration(duration).log(log);
+    let settings = live::LiveSettings::builder()
+        .prefix(prefix)
+        .world(world)
+        .duration(duration)
+        .log(log)
+        .build()?;
     let report = live::run(config, &settings, |msg| {
         eprintln!("{msg}; stop with Ctrl-C");
     })?;

@@ -16,14 +16,12 @@ use std::path::Path;
 use serde::Serialize;
 use serde_json::Value;
 
-use crate::command::Command;
-use crate::controller::Controller;
-use crate::log::{
+use controller::{Controller, KINEMATIC, Kinematic, Plant, Runner};
+use runlog::{
     ControllerStateMsg, FootstepMsg, FootstepsMsg, InputMsg, LogError, LogFile, SimMeasuredMsg,
-    SimSample, Time,
+    Time, nanos, topics,
 };
-use crate::log::{nanos, topics};
-use crate::sim::{self, Simulation, SimulationError, SimulationSettings, scenario_scene_name};
+use simulation::{Simulation, SimulationError, SimulationSettings, scenario_scene_name};
 
 /// A successful replay.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,32 +91,9 @@ pub enum ReplayError {
     },
 }
 
-/// What re-runs the log: the controller alone, or the controller driving the Rapier world.
-enum Runner {
-    Kinematic(Box<Controller>),
-    Rapier(Box<Simulation>),
-}
-
-impl Runner {
-    fn controller(&self) -> &Controller {
-        match self {
-            Runner::Kinematic(c) => c,
-            Runner::Rapier(s) => s.controller(),
-        }
-    }
-
-    /// One tick; the world's measurement after it, in the Rapier world.
-    fn tick(&mut self, command: &Command) -> Result<Option<SimSample>, ReplayError> {
-        match self {
-            Runner::Kinematic(c) => {
-                c.tick(command);
-                Ok(None)
-            }
-            Runner::Rapier(s) => {
-                s.tick(command)?;
-                Ok(Some(s.sim_sample()))
-            }
-        }
+impl From<controller::ControllerError> for ReplayError {
+    fn from(e: controller::ControllerError) -> Self {
+        ReplayError::Log(LogError::Controller(e))
     }
 }
 
@@ -130,12 +105,12 @@ pub fn replay_file(path: impl AsRef<Path>) -> Result<ReplayReport, ReplayError> 
 /// Replays a log read back.
 pub fn replay(log: &LogFile) -> Result<ReplayReport, ReplayError> {
     let config = log.meta.config()?;
-    let (mut runner, scene) = match log.meta.world.as_str() {
-        "kinematic" => {
+    match log.meta.world.as_str() {
+        KINEMATIC => {
             let ctl = Controller::new(config).map_err(LogError::from)?;
-            (Runner::Kinematic(Box::new(ctl)), None)
+            replay_on(&mut Runner::new(ctl, Kinematic), log, None)
         }
-        sim::WORLD => {
+        simulation::WORLD => {
             if log.sim.len() != log.ticks() {
                 return Err(LogError::MissingChannel(topics::SIM_MEASURED.into()).into());
             }
@@ -144,11 +119,23 @@ pub fn replay(log: &LogFile) -> Result<ReplayReport, ReplayError> {
                 None => scenario_scene_name(&log.meta.scenario).to_string(),
             };
             let settings = SimulationSettings::for_config(&config)?;
-            let sim = Simulation::new(config, settings, &sim::scene_by_name(&name)?)?;
-            (Runner::Rapier(Box::new(sim)), Some(name))
+            let scene = simulation::scene_by_name(&name)?;
+            let mut sim = Simulation::new(config, settings, &scene)?;
+            replay_on(sim.runner_mut(), log, Some(name))
         }
-        other => return Err(ReplayError::Unsupported(other.to_string())),
-    };
+        other => Err(ReplayError::Unsupported(other.to_string())),
+    }
+}
+
+/// Re-runs `log` on `runner` (just built from the log's config) and compares every tick.
+fn replay_on<P: Plant>(
+    runner: &mut Runner<P>,
+    log: &LogFile,
+    scene: Option<String>,
+) -> Result<ReplayReport, ReplayError>
+where
+    ReplayError: From<P::Error>,
+{
     if log.states[0].time != 0.0 {
         return Err(ReplayError::NotFromStart(log.states[0].time));
     }
@@ -164,7 +151,7 @@ pub fn replay(log: &LogFile) -> Result<ReplayReport, ReplayError> {
     for (k, raw) in log.raw.iter().enumerate() {
         let tick = k as u64 + 1;
         let time = log.states[k + 1].time;
-        let sample = runner.tick(&raw.command())?;
+        runner.tick(&raw.command())?;
         let ctl = runner.controller();
         let s = ctl.state();
         compare(
@@ -181,8 +168,8 @@ pub fn replay(log: &LogFile) -> Result<ReplayReport, ReplayError> {
         let emitted = (now != seen).then(|| footsteps_msg(tick, nanos(s.time), ctl));
         seen = now;
         footstep_check(tick, time, emitted, &mut footsteps)?;
-        if let Some(sample) = sample {
-            let measured = SimMeasuredMsg::new(tick, nanos(s.time), &sample);
+        if let Some(o) = runner.plant().observation() {
+            let measured = SimMeasuredMsg::new(tick, nanos(s.time), o);
             compare(tick, time, topics::SIM_MEASURED, &log.sim[k], &measured, names)?;
         }
     }

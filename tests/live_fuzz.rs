@@ -307,9 +307,9 @@ struct Outcome {
 fn fuzz_guard_and_filter(seed: u64, ticks: u64) -> Outcome {
     let config = Config::builtin().unwrap();
     let c = &config.controller;
-    let mut filter =
-        MinJerkFilter::new(FilterSettings::default().dt(c.dt).duration(c.filter_duration).axes(6))
-            .unwrap();
+    let settings =
+        FilterSettings::builder().dt(c.dt).duration(c.filter_duration).axes(6).build().unwrap();
+    let mut filter = MinJerkFilter::new(settings).unwrap();
     let mut guard = InputGuard::new(GuardSettings::default());
     let mut oracle = Oracle::new(GuardSettings::default());
     let mut stream = Stream::new(seed);

@@ -178,3 +178,23 @@ fn the_head_stops_smoothly_when_the_publisher_dies_and_resumes_after() {
     // Resumed: the head turns again.
     assert!(head_yaw[999] > head_yaw[700] + 0.05, "{} -> {}", head_yaw[700], head_yaw[999]);
 }
+
+#[test]
+fn live_and_guard_settings_are_built_and_validated() {
+    use headsteer::live::{LiveError, LiveSettings};
+    assert_eq!(GuardSettings::builder().build().unwrap(), GuardSettings::default());
+    let g = GuardSettings::builder().watchdog_ns(50_000_000).max_lead_ns(1).build().unwrap();
+    assert_eq!((g.watchdog_ns, g.max_lead_ns), (50_000_000, 1));
+    assert!(matches!(GuardSettings::builder().watchdog_ns(0).build(), Err(LiveError::Settings(_))));
+    assert_eq!(LiveSettings::builder().build().unwrap(), LiveSettings::default());
+    let bad = [
+        LiveSettings::builder().duration(Some(f64::NAN)).build(),
+        LiveSettings::builder().duration(Some(-1.0)).build(),
+        LiveSettings::builder().prefix("a b/../c").build(),
+        LiveSettings::builder().late_threshold_ns(0).build(),
+        LiveSettings::builder().guard(GuardSettings { watchdog_ns: 0, ..g }).build(),
+    ];
+    for b in bad {
+        assert!(b.is_err(), "{b:?}");
+    }
+}

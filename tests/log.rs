@@ -5,7 +5,10 @@ use std::collections::BTreeMap;
 use std::io::Cursor;
 
 use headsteer::log::{ControllerStateMsg, LogFile, schema, topics};
-use headsteer::{Command, Config, Controller, LogSettings, Logger, RunInfo, State};
+use headsteer::{
+    Command, Config, Controller, Kinematic, LogSettings, Logger, Observation, RunInfo, Runner,
+    State, Tick,
+};
 use serde_json::Value;
 
 /// Yaw to the left at full deflection (the robot steps after about two seconds), with a
@@ -21,16 +24,18 @@ fn commands(ticks: usize) -> Vec<Command> {
 }
 
 fn record(commands: &[Command], settings: LogSettings) -> (Vec<u8>, Vec<State>, Controller) {
-    let mut ctl = Controller::new(Config::builtin().unwrap()).unwrap();
+    let config = Config::builtin().unwrap();
+    let mut runner = Runner::new(Controller::new(config.clone()).unwrap(), Kinematic);
     let run = RunInfo::new("test-turn", "yaw left", "kinematic");
-    let mut logger = Logger::new(Cursor::new(Vec::new()), &ctl, &run, settings).unwrap();
-    let mut states = vec![ctl.state().clone()];
+    let cursor = Cursor::new(Vec::new());
+    let mut logger = Logger::new(cursor, &config, &runner.view(), &run, settings).unwrap();
+    let mut states = vec![runner.state().clone()];
     for c in commands {
-        ctl.tick(c);
-        logger.log_tick(c, &ctl, None).unwrap();
-        states.push(ctl.state().clone());
+        let tick = runner.tick(c).unwrap();
+        logger.log_tick(&tick).unwrap();
+        states.push(runner.state().clone());
     }
-    (logger.finish().unwrap().into_inner(), states, ctl)
+    (logger.finish().unwrap().into_inner(), states, runner.into_parts().0)
 }
 
 fn messages(bytes: &[u8], topic: &str) -> Vec<(u64, Value)> {
@@ -280,26 +285,53 @@ fn phase_changes_steps_and_refused_commands_are_log_messages() {
 
 #[test]
 fn a_simulation_sample_adds_the_measured_channel() {
-    let mut ctl = Controller::new(Config::builtin().unwrap()).unwrap();
+    // A measured plant's observation, made by hand: what a world's sensors would give.
+    let config = Config::builtin().unwrap();
+    let mut ctl = Controller::new(config.clone()).unwrap();
     let run = RunInfo::new("sim", "", "rapier");
-    let mut logger =
-        Logger::new(Cursor::new(Vec::new()), &ctl, &run, LogSettings::default()).unwrap();
+    let view =
+        |ctl: &Controller, c: &Command, o: Option<&Observation>, f: &mut dyn FnMut(&Tick)| {
+            let s = ctl.state();
+            f(&Tick {
+                world: "rapier",
+                command: c,
+                state: s,
+                planned: ctl.planned_footsteps(),
+                executed: ctl.executed_footsteps().len(),
+                q_command: &s.q,
+                observation: o,
+            })
+        };
+    let mut logger = None;
+    view(&ctl, &Command::ZERO, None, &mut |t| {
+        logger = Some(
+            Logger::new(Cursor::new(Vec::new()), &config, t, &run, LogSettings::default()).unwrap(),
+        );
+    });
+    let mut logger = logger.unwrap();
     for _ in 0..8 {
         let c = Command::ZERO;
         ctl.tick(&c);
         let s = ctl.state();
-        let sample = headsteer::SimSample {
+        let o = Observation {
+            time: s.time,
             q: s.q.clone(),
             base: s.base,
+            com: s.com,
+            soles: [s.feet.left, s.feet.right],
             force: [
                 nalgebra::Vector3::new(0.0, 0.0, 284.0),
                 nalgebra::Vector3::new(0.0, 0.0, 285.0),
             ],
-            cop: [Some(s.feet.left.position.xy()), None],
-            cop_combined: Some(s.com.xy()),
-            fell: false,
+            cop_feet: [Some(s.feet.left.position.xy()), None],
+            cop: Some(s.com.xy()),
+            contact: [true, false],
+            support_polygon: None,
+            cop_margin: 0.0,
+            visible: None,
+            fall: None,
         };
-        logger.log_tick(&c, &ctl, Some(&sample)).unwrap();
+        view(&ctl, &c, Some(&o), &mut |t| logger.log_tick(t).unwrap());
     }
     let bytes = logger.finish().unwrap().into_inner();
     let log = LogFile::from_bytes(&bytes).unwrap();
@@ -311,4 +343,25 @@ fn a_simulation_sample_adds_the_measured_channel() {
     let (_, last) = scene.last().unwrap();
     let cop = last["entities"].as_array().unwrap().iter().find(|e| e["id"] == "cop").unwrap();
     assert_eq!(cop["spheres"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn log_settings_are_built_and_validated_not_clamped() {
+    assert_eq!(LogSettings::builder().build().unwrap(), LogSettings::default());
+    let s = LogSettings::builder().visual_period(10).zstd_level(19).build().unwrap();
+    assert_eq!((s.visual_period, s.zstd_level), (10, 19));
+    for bad in [
+        LogSettings::builder().visual_period(0).build(),
+        LogSettings::builder().zstd_level(0).build(),
+        LogSettings::builder().zstd_level(20).build(),
+    ] {
+        assert!(matches!(bad, Err(headsteer::LogError::Settings(_))), "{bad:?}");
+    }
+    // A struct literal that bypasses the builder is refused by the logger itself.
+    let config = Config::builtin().unwrap();
+    let runner = Runner::new(Controller::new(config.clone()).unwrap(), Kinematic);
+    let run = RunInfo::new("bad", "", "kinematic");
+    let bad = LogSettings { visual_period: 0, ..LogSettings::default() };
+    let r = Logger::new(Cursor::new(Vec::new()), &config, &runner.view(), &run, bad);
+    assert!(matches!(r, Err(headsteer::LogError::Settings(_))));
 }

@@ -6,7 +6,7 @@ use std::process::Command as Process;
 
 use headsteer::log::LogFile;
 use headsteer::plot::{FIGURES, PlotError, plot_file};
-use headsteer::{Config, LogSettings, Scenario, run_kinematic_logged};
+use headsteer::{Config, Scenario, World, run_scenario};
 
 fn dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("headsteer-plot-{}-{name}", std::process::id()));
@@ -20,14 +20,8 @@ const SCRIPT: &str = "# yaw then walk\n0, 0,0,0, 0,0,0\n0.2, 0,0,0, 0,0,1\n3, 0,
 fn recorded(name: &str) -> PathBuf {
     let path = dir(name).join("run.mcap");
     let scenario = Scenario::parse("yaw-walk", SCRIPT).unwrap();
-    run_kinematic_logged(
-        Config::builtin().unwrap(),
-        &scenario,
-        &path,
-        LogSettings::default(),
-        |_| {},
-    )
-    .unwrap();
+    run_scenario(Config::builtin().unwrap(), &scenario, World::Kinematic, Some(&path), |_| {})
+        .unwrap();
     path
 }
 

@@ -6,7 +6,7 @@
 use headsteer::sim_rapier::{Scene, SimError, look_at};
 use headsteer::{
     Command, Config, Scenario, Simulation, SimulationError, SimulationSettings, StabilizerSettings,
-    Summary, Trajectory, run_rapier, run_rapier_with,
+    Summary, Trajectory,
 };
 use nalgebra::Point3;
 
@@ -16,7 +16,8 @@ const COP_MARGIN: f64 = 0.01;
 
 fn run(name: &str) -> (Summary, Simulation) {
     let scenario = Scenario::builtin(name).unwrap();
-    let (summary, sim) = run_rapier(Config::builtin().unwrap(), &scenario, |_| {}).unwrap();
+    let mut sim = Simulation::for_scenario(Config::builtin().unwrap(), name).unwrap();
+    let summary = sim.runner_mut().run_scenario(&scenario, &mut []).unwrap();
     println!("{summary:#?}");
     (summary, sim)
 }
@@ -115,7 +116,12 @@ fn look_under_table() {
 }
 
 fn settings(stabilizer: StabilizerSettings) -> SimulationSettings {
-    SimulationSettings::for_config(&Config::builtin().unwrap()).unwrap().stabilizer(stabilizer)
+    SimulationSettings::for_config(&Config::builtin().unwrap())
+        .unwrap()
+        .into_builder()
+        .stabilizer(stabilizer)
+        .build()
+        .unwrap()
 }
 
 /// The first 11 s of turn-on-spot (two turning steps), with or without the stabilizer.
@@ -338,8 +344,12 @@ fn bad_input_is_refused_and_the_robot_keeps_standing() {
         Err(SimulationError::Settings(_))
     ));
     assert_eq!(
-        Simulation::new(config.clone(), good.clone().target("nothing"), &Scene::empty())
-            .unwrap_err(),
+        Simulation::new(
+            config.clone(),
+            good.clone().into_builder().target("nothing").build().unwrap(),
+            &Scene::empty()
+        )
+        .unwrap_err(),
         SimulationError::World(SimError::UnknownProp("nothing".into()))
     );
     assert!(headsteer::scene_by_name("moon").is_err());
@@ -360,7 +370,7 @@ fn bad_input_is_refused_and_the_robot_keeps_standing() {
     }
     assert_eq!(sim.state().refused_total, 300);
     assert_eq!(sim.measurement(), idle.measurement());
-    assert!(!sim.observation().fell && sim.observation().cop_margin > 0.1);
+    assert!(!sim.observation().fell() && sim.observation().cop_margin > 0.1);
 }
 
 #[test]
@@ -392,7 +402,7 @@ fn the_cli_runs_a_scenario_in_the_rapier_world() {
 }
 
 #[test]
-fn run_rapier_with_the_stabilizer_off_is_the_open_loop_run() {
+fn a_scenario_with_the_stabilizer_off_is_the_open_loop_run() {
     // The settings reach the runner: open loop, the same scenario is a different run.
     let config = Config::builtin().unwrap();
     let scenario = Scenario::parse(
@@ -401,11 +411,9 @@ fn run_rapier_with_the_stabilizer_off_is_the_open_loop_run() {
     )
     .unwrap();
     let run = |s: StabilizerSettings| {
-        run_rapier_with(config.clone(), settings(s), &Scene::empty(), &scenario, |_| {})
-            .unwrap()
-            .1
-            .measurement()
-            .clone()
+        let mut sim = Simulation::new(config.clone(), settings(s), &Scene::empty()).unwrap();
+        sim.runner_mut().run_scenario(&scenario, &mut []).unwrap();
+        sim.measurement().clone()
     };
     let (a, b) = (run(StabilizerSettings::default()), run(StabilizerSettings::open_loop()));
     assert!(a.fall.is_none() && b.fall.is_none());

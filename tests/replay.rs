@@ -9,7 +9,7 @@ use std::sync::{Arc, OnceLock};
 
 use headsteer::log::{LogError, LogFile, topics};
 use headsteer::replay::{ReplayError, replay_file};
-use headsteer::{Config, LogSettings, Scenario, run_kinematic_logged, run_rapier_logged};
+use headsteer::{Config, LogSettings, Scenario, World, run_scenario};
 use serde_json::{Value, json};
 
 fn headsteer(args: &[&str]) -> Output {
@@ -28,14 +28,9 @@ const SCRIPT: &str = "# yaw left\n0, 0,0,0, 0,0,0\n0.2, 0,0,0, 0,0,1\n5, 0,0,0, 
 fn recorded(name: &str) -> (PathBuf, Vec<u8>) {
     let path = dir(name).join("run.mcap");
     let scenario = Scenario::parse("short-turn", SCRIPT).unwrap();
-    let (summary, _) = run_kinematic_logged(
-        Config::builtin().unwrap(),
-        &scenario,
-        &path,
-        LogSettings::default(),
-        |_| {},
-    )
-    .unwrap();
+    let summary =
+        run_scenario(Config::builtin().unwrap(), &scenario, World::Kinematic, Some(&path), |_| {})
+            .unwrap();
     assert!(summary.steps >= 1, "the script should make the robot step");
     let bytes = std::fs::read(&path).unwrap();
     (path, bytes)
@@ -289,8 +284,7 @@ fn rapier_recorded() -> &'static (PathBuf, Vec<u8>) {
         let path = dir("rapier").join("run.mcap");
         let scenario = Scenario::parse("short-turn", SCRIPT).unwrap();
         let config = Config::builtin().unwrap();
-        let (summary, _) =
-            run_rapier_logged(config, &scenario, &path, LogSettings::default(), |_| {}).unwrap();
+        let summary = run_scenario(config, &scenario, World::Rapier, Some(&path), |_| {}).unwrap();
         assert!(summary.steps >= 1, "the script should make the robot step");
         assert!(!summary.fell);
         let bytes = std::fs::read(&path).unwrap();
@@ -340,7 +334,7 @@ fn a_scenario_with_props_records_its_scene_and_replays_in_it() {
     scenario.keys.push((1.0, end));
     let path = dir("rapier-props").join("hidden.mcap");
     let config = Config::builtin().unwrap();
-    run_rapier_logged(config, &scenario, &path, LogSettings::default(), |_| {}).unwrap();
+    run_scenario(config, &scenario, World::Rapier, Some(&path), |_| {}).unwrap();
     assert_eq!(LogFile::read(&path).unwrap().meta.scene.as_deref(), Some("hidden-object"));
     let report = replay_file(&path).unwrap();
     assert_eq!(report.scene.as_deref(), Some("hidden-object"));
@@ -448,15 +442,19 @@ fn the_cli_records_a_rapier_run_and_replays_it() {
 #[test]
 fn a_log_that_starts_mid_run_is_refused() {
     // A second `run(log=...)` of the same Python object logs from where the first left off.
-    let mut ctl = headsteer::Controller::new(Config::builtin().unwrap()).unwrap();
+    let config = Config::builtin().unwrap();
+    let ctl = headsteer::Controller::new(config.clone()).unwrap();
+    let mut runner = headsteer::Runner::new(ctl, headsteer::Kinematic);
     for _ in 0..3 {
-        ctl.tick(&headsteer::Command::ZERO);
+        runner.tick(&headsteer::Command::ZERO).unwrap();
     }
     let run = headsteer::RunInfo::new("later", "", "kinematic");
     let cursor = std::io::Cursor::new(Vec::new());
-    let mut logger = headsteer::Logger::new(cursor, &ctl, &run, LogSettings::default()).unwrap();
-    ctl.tick(&headsteer::Command::ZERO);
-    logger.log_tick(&headsteer::Command::ZERO, &ctl, None).unwrap();
+    let mut logger =
+        headsteer::Logger::new(cursor, &config, &runner.view(), &run, LogSettings::default())
+            .unwrap();
+    let tick = runner.tick(&headsteer::Command::ZERO).unwrap();
+    logger.log_tick(&tick).unwrap();
     let bytes = logger.finish().unwrap().into_inner();
     let path = write(&dir("mid-run"), "m.mcap", &bytes);
     assert!(matches!(replay_file(&path), Err(ReplayError::NotFromStart(t)) if t == 0.015));

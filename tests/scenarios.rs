@@ -5,7 +5,7 @@ use headsteer::{Config, Scenario, Summary, run_kinematic};
 
 fn run(name: &str) -> Summary {
     let scenario = Scenario::builtin(name).unwrap();
-    let (summary, _) = run_kinematic(Config::builtin().unwrap(), &scenario, |_| {}).unwrap();
+    let summary = run_kinematic(Config::builtin().unwrap(), &scenario).unwrap();
     println!("{summary:#?}");
     summary
 }

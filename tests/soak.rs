@@ -28,7 +28,12 @@ fn twenty_random_minutes_without_a_fall() {
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(2, 4);
     // Timing is printed, never asserted (DEVELOPERS.md).
     let start = std::time::Instant::now();
-    let plan = SoakSettings::default().sessions(SESSIONS).duration(DURATION).threads(threads);
+    let plan = SoakSettings::builder()
+        .sessions(SESSIONS)
+        .duration(DURATION)
+        .threads(threads)
+        .build()
+        .unwrap();
     let reports = soak::run_soak(&config, &settings, &plan, |r| println!("{r:?}")).unwrap();
     let wall = start.elapsed().as_secs_f64();
     let s = SoakSummary::of(&reports);
@@ -59,9 +64,10 @@ fn summary_of(reports: &[SessionReport]) -> Vec<(u64, usize, u64)> {
 fn sessions_do_not_depend_on_threads() {
     let config = Config::builtin().unwrap();
     let settings = SimulationSettings::for_config(&config).unwrap();
-    let plan = SoakSettings::default().first_seed(7).sessions(3).duration(4.0);
-    let one = soak::run_soak(&config, &settings, &plan.clone().threads(1), |_| {}).unwrap();
-    let three = soak::run_soak(&config, &settings, &plan.threads(3), |_| {}).unwrap();
+    let plan = SoakSettings::builder().first_seed(7).sessions(3).duration(4.0).build().unwrap();
+    let on = |threads| SoakSettings { threads, ..plan.clone() };
+    let one = soak::run_soak(&config, &settings, &on(1), |_| {}).unwrap();
+    let three = soak::run_soak(&config, &settings, &on(3), |_| {}).unwrap();
     assert_eq!(one, three);
     assert_eq!(summary_of(&one), summary_of(&three));
     // Different seeds are different sessions.
@@ -201,7 +207,8 @@ fn with_the_papers_single_step_size_shoves_force_recoveries_and_none_falls() {
     config.stepping.min_step_scale = 1.0;
     let settings = SimulationSettings::for_config(&config).unwrap();
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(2, 4);
-    let plan = SoakSettings::default().sessions(4).duration(DURATION).threads(threads);
+    let plan =
+        SoakSettings::builder().sessions(4).duration(DURATION).threads(threads).build().unwrap();
     let reports = soak::run_soak(&config, &settings, &plan, |r| println!("{r:?}")).unwrap();
     let s = SoakSummary::of(&reports);
     println!("{s:#?}");

@@ -18,7 +18,8 @@
 //! The guard reads no clock: the caller passes the time, so it is tested and fuzzed
 //! deterministically.
 
-use crate::command::Command;
+use super::LiveError;
+use crate::Command;
 
 use super::payload::{HealthCounters, InputSample};
 
@@ -66,22 +67,49 @@ impl Default for GuardSettings {
 }
 
 impl GuardSettings {
-    /// Sets [`GuardSettings::watchdog_ns`] (at least 1 ns).
+    /// A builder starting from the defaults.
+    pub fn builder() -> GuardSettingsBuilder {
+        GuardSettingsBuilder { settings: GuardSettings::default() }
+    }
+
+    /// Checks the fields: a watchdog of at least 1 ns.
+    pub fn validate(&self) -> Result<(), LiveError> {
+        if self.watchdog_ns == 0 {
+            return Err(LiveError::Settings("the watchdog time must be positive".into()));
+        }
+        Ok(())
+    }
+}
+
+/// Builds [`GuardSettings`]; [`GuardSettingsBuilder::build`] validates.
+#[derive(Debug, Clone)]
+pub struct GuardSettingsBuilder {
+    settings: GuardSettings,
+}
+
+impl GuardSettingsBuilder {
+    /// Sets [`GuardSettings::watchdog_ns`].
     pub fn watchdog_ns(mut self, ns: u64) -> Self {
-        self.watchdog_ns = ns.max(1);
+        self.settings.watchdog_ns = ns;
         self
     }
 
     /// Sets [`GuardSettings::max_age_ns`].
     pub fn max_age_ns(mut self, ns: u64) -> Self {
-        self.max_age_ns = ns;
+        self.settings.max_age_ns = ns;
         self
     }
 
     /// Sets [`GuardSettings::max_lead_ns`].
     pub fn max_lead_ns(mut self, ns: u64) -> Self {
-        self.max_lead_ns = ns;
+        self.settings.max_lead_ns = ns;
         self
+    }
+
+    /// The settings, validated.
+    pub fn build(self) -> Result<GuardSettings, LiveError> {
+        self.settings.validate()?;
+        Ok(self.settings)
     }
 }
 

@@ -1,36 +1,45 @@
 //! Live steering: the controller in real time, fed over zero-copy shared memory (iceoryx2).
 //!
 //! `headsteer live` ([`run`]) runs the controller every 5 ms on absolute deadlines
-//! ([`clock::Ticker`]), reads every sample waiting on `<prefix>/input`, passes it through
-//! validation and the watchdog ([`guard::InputGuard`]), ticks the world ([`LiveWorld`]), logs
-//! the command it actually used (so `headsteer replay` reproduces a live run bit for bit), and
-//! publishes a [`StateSample`] on `<prefix>/state`. It stops on SIGINT (Ctrl-C), SIGTERM or
-//! after a set duration, finishes the MCAP log, and reports late ticks. `docs/live.md` is the
-//! user's guide.
+//! ([`clock::Ticker`]): it reads every sample waiting on `<prefix>/input`, passes it through
+//! validation and the watchdog ([`guard::InputGuard`]), ticks the one loop
+//! ([`controller::Runner`], in the kinematic or the Rapier world), and publishes a
+//! [`StateSample`] on `<prefix>/state` (a zero-copy hand-off of 896 bytes). The MCAP log of the
+//! command it actually used (so `headsteer replay` reproduces a live run bit for bit) is
+//! written on a thread of its own behind a bounded queue ([`crate::offload::Offload`]): JSON
+//! and zstd never run inside the 5 ms tick. It stops on SIGINT (Ctrl-C), SIGTERM or after a
+//! set duration, finishes the log, and reports late ticks and anything the queue dropped.
+//! `docs/live.md` is the user's guide.
 
 pub mod clock;
 pub mod guard;
 pub mod ipc;
 pub mod payload;
-mod world;
 
 use std::fmt;
 use std::path::PathBuf;
 
 use serde::Serialize;
 
-use crate::command::Command;
-use crate::config::Config;
-use crate::error::ControllerError;
-use crate::log::{LogError, LogSettings, Logger, RunInfo};
-use crate::sim::SimulationError;
+use controller::{
+    Command, Config, Controller, ControllerError, Kinematic, Observer, Plant, Runner,
+};
+use runlog::{LogError, LogSettings, Logger, RunInfo};
+use sim_rapier::Scene;
+use simulation::{Simulation, SimulationError, SimulationSettings};
 
-pub use guard::{GuardSettings, InputGuard, Refusal};
+use crate::World;
+use crate::offload::Offload;
+
+pub use guard::{GuardSettings, GuardSettingsBuilder, InputGuard, Refusal};
 pub use payload::{
     HealthCounters, INPUT_TYPE_NAME, InputSample, MAX_JOINTS, PoseSample, STATE_TYPE_NAME,
     StateSample, health, phase,
 };
-pub use world::{LiveWorld, WorldKind};
+
+/// Ticks of the log writer's queue: 5 s at 5 ms (the writer keeps up on average; the queue
+/// absorbs its stalls).
+pub const LOG_QUEUE_TICKS: usize = 1000;
 
 /// Errors of the live processes. Every message is one line.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -61,7 +70,7 @@ pub struct LiveSettings {
     /// Service prefix: `<prefix>/input`, `<prefix>/state`. Default `headsteer`.
     pub prefix: String,
     /// The world. Default kinematic.
-    pub world: WorldKind,
+    pub world: World,
     /// Stop after this many seconds of controller time; `None` (default): run until SIGINT
     /// or SIGTERM.
     pub duration: Option<f64>,
@@ -78,7 +87,7 @@ impl Default for LiveSettings {
     fn default() -> LiveSettings {
         LiveSettings {
             prefix: ipc::DEFAULT_PREFIX.to_string(),
-            world: WorldKind::Kinematic,
+            world: World::Kinematic,
             duration: None,
             log: None,
             guard: GuardSettings::default(),
@@ -88,34 +97,76 @@ impl Default for LiveSettings {
 }
 
 impl LiveSettings {
+    /// A builder starting from the defaults.
+    pub fn builder() -> LiveSettingsBuilder {
+        LiveSettingsBuilder { settings: LiveSettings::default() }
+    }
+
+    /// Checks the fields: a valid service prefix, a non-negative duration, the guard's
+    /// settings, a positive lateness threshold.
+    pub fn validate(&self) -> Result<(), LiveError> {
+        ipc::check_prefix(&self.prefix)?;
+        if let Some(d) = self.duration
+            && !(d.is_finite() && d >= 0.0)
+        {
+            return Err(LiveError::Settings(format!(
+                "duration {d} s must be a non-negative number"
+            )));
+        }
+        if self.late_threshold_ns == 0 {
+            return Err(LiveError::Settings("the lateness threshold must be positive".into()));
+        }
+        self.guard.validate()
+    }
+}
+
+/// Builds [`LiveSettings`]; [`LiveSettingsBuilder::build`] validates.
+#[derive(Debug, Clone)]
+pub struct LiveSettingsBuilder {
+    settings: LiveSettings,
+}
+
+impl LiveSettingsBuilder {
     /// Sets [`LiveSettings::prefix`].
     pub fn prefix(mut self, prefix: impl Into<String>) -> Self {
-        self.prefix = prefix.into();
+        self.settings.prefix = prefix.into();
         self
     }
 
     /// Sets [`LiveSettings::world`].
-    pub fn world(mut self, world: WorldKind) -> Self {
-        self.world = world;
+    pub fn world(mut self, world: World) -> Self {
+        self.settings.world = world;
         self
     }
 
     /// Sets [`LiveSettings::duration`] (s).
     pub fn duration(mut self, seconds: Option<f64>) -> Self {
-        self.duration = seconds;
+        self.settings.duration = seconds;
         self
     }
 
     /// Sets [`LiveSettings::log`].
     pub fn log(mut self, path: Option<PathBuf>) -> Self {
-        self.log = path;
+        self.settings.log = path;
         self
     }
 
     /// Sets [`LiveSettings::guard`].
     pub fn guard(mut self, guard: GuardSettings) -> Self {
-        self.guard = guard;
+        self.settings.guard = guard;
         self
+    }
+
+    /// Sets [`LiveSettings::late_threshold_ns`].
+    pub fn late_threshold_ns(mut self, ns: u64) -> Self {
+        self.settings.late_threshold_ns = ns;
+        self
+    }
+
+    /// The settings, validated.
+    pub fn build(self) -> Result<LiveSettings, LiveError> {
+        self.settings.validate()?;
+        Ok(self.settings)
     }
 }
 
@@ -170,6 +221,8 @@ pub struct LiveReport {
     pub controller_failures: u64,
     /// The robot fell (Rapier world).
     pub fell: bool,
+    /// Ticks the log writer's queue dropped (0: the log is complete).
+    pub log_dropped: u64,
     /// The MCAP log written, if any.
     pub log: Option<String>,
 }
@@ -211,7 +264,10 @@ impl fmt::Display for LiveReport {
             self.controller_failures
         )?;
         if let Some(log) = &self.log {
-            write!(f, "\nlog: {log}")?;
+            match self.log_dropped {
+                0 => write!(f, "\nlog: {log}")?,
+                n => write!(f, "\nlog: {log} (INCOMPLETE: {n} ticks dropped by the writer queue)")?,
+            }
         }
         Ok(())
     }
@@ -231,40 +287,59 @@ fn period_ns(config: &Config) -> Result<u64, LiveError> {
 pub fn run(
     config: Config,
     settings: &LiveSettings,
-    mut ready: impl FnMut(&str),
+    ready: impl FnMut(&str),
 ) -> Result<LiveReport, LiveError> {
-    ipc::check_prefix(&settings.prefix)?;
+    settings.validate()?;
     let n = config.robot.model.nq();
     if n > MAX_JOINTS {
         return Err(LiveError::Settings(format!(
             "the robot has {n} joints; the state payload carries at most {MAX_JOINTS}"
         )));
     }
-    if let Some(d) = settings.duration
-        && !(d.is_finite() && d >= 0.0)
-    {
-        return Err(LiveError::Settings(format!("duration {d} s must be a non-negative number")));
+    period_ns(&config)?;
+    match settings.world {
+        World::Kinematic => {
+            live_loop(Runner::new(Controller::new(config)?, Kinematic), settings, ready)
+        }
+        World::Rapier => {
+            let sim_settings = SimulationSettings::for_config(&config)?;
+            let sim = Simulation::new(config, sim_settings, &Scene::empty())?;
+            live_loop(sim.into_runner(), settings, ready)
+        }
     }
-    let period = period_ns(&config)?;
+}
+
+fn live_loop<P: Plant>(
+    mut runner: Runner<P>,
+    settings: &LiveSettings,
+    mut ready: impl FnMut(&str),
+) -> Result<LiveReport, LiveError>
+where
+    LiveError: From<P::Error>,
+{
+    let config = runner.controller().config();
+    let period = period_ns(config)?;
     let dt = config.controller.dt;
     let max_ticks = settings.duration.map(|d| (d / dt).round() as u64);
+    let world = runner.view().world;
 
-    let mut world = LiveWorld::new(settings.world, config)?;
     let removed = ipc::remove_dead_nodes()?;
     let node = ipc::node("headsteer-live")?;
     let input = ipc::input_subscriber(&node, &settings.prefix)?;
     let state_pub = ipc::state_publisher(&node, &settings.prefix)?;
     let mut logger = match &settings.log {
         Some(path) => {
-            let run = RunInfo::new("live", "live steering over iceoryx2", world.kind().name());
-            Some(Logger::create(path, world.controller(), &run, LogSettings::default())?)
+            let run = RunInfo::new("live", "live steering over iceoryx2", world);
+            let start = runner.view();
+            let log = Logger::create(path, config, &start, &run, LogSettings::default())?;
+            Some(Offload::new(log, LOG_QUEUE_TICKS, start.planned.len()))
         }
         None => None,
     };
 
     let mut guard = InputGuard::new(settings.guard);
     let mut sample = StateSample::default();
-    sample.fill(0, &world.published_state());
+    sample.fill(0, &published_state(&runner));
     sample.health = health::WATCHDOG;
     ipc::send(&state_pub, sample)?;
     let leftovers = match removed {
@@ -272,8 +347,7 @@ pub fn run(
         n => format!(" (removed the leftovers of {n} dead iceoryx2 node(s))"),
     };
     ready(&format!(
-        "headsteer live: {} world, reading {}, publishing {} every {:.1} ms{leftovers}",
-        world.kind().name(),
+        "headsteer live: {world} world, reading {}, publishing {} every {:.1} ms{leftovers}",
         ipc::input_service(&settings.prefix),
         ipc::state_service(&settings.prefix),
         period as f64 / 1e6
@@ -295,17 +369,9 @@ pub fn run(
             stopped_by = StopReason::Signal;
             break;
         }
-        match live_tick(
-            &mut world,
-            &mut guard,
-            &input,
-            &state_pub,
-            logger.as_mut(),
-            &mut sample,
-            tick + 1,
-            &start,
-            ticker.stats(),
-        ) {
+        let sinks = LiveSinks { state: &state_pub, log: logger.as_mut().map(|l| l as _) };
+        match live_tick(&mut runner, &mut guard, &input, sinks, &mut sample, &start, ticker.stats())
+        {
             Ok(()) => tick += 1,
             Err(e) => {
                 failure = Some(e);
@@ -313,21 +379,23 @@ pub fn run(
             }
         }
     }
-    let log = match logger {
+    let (log, log_dropped) = match logger {
         Some(l) => {
-            l.finish()?;
-            settings.log.as_ref().map(|p| p.display().to_string())
+            let dropped = l.dropped();
+            let finished = l.finish().map_err(|e| LiveError::Settings(format!("log: {e}")))?;
+            finished.finish()?;
+            (settings.log.as_ref().map(|p| p.display().to_string()), dropped)
         }
-        None => None,
+        None => (None, 0),
     };
     if let Some(e) = failure {
         return Err(e);
     }
     let stats = ticker.stats();
     let c = guard.counters();
-    let state = world.controller().state();
+    let state = runner.state();
     Ok(LiveReport {
-        world: world.kind().name().to_string(),
+        world: world.to_string(),
         stopped_by,
         ticks: tick,
         duration_s: state.time,
@@ -345,33 +413,50 @@ pub fn run(
         watchdog_trips: c.watchdog_trips,
         steps: state.steps as u64,
         controller_failures: state.failures,
-        fell: world.fell(),
+        fell: runner.plant().observation().is_some_and(|o| o.fell()),
+        log_dropped,
         log,
     })
 }
 
-/// One tick of the live loop: input, controller and world, log, state.
-#[allow(clippy::too_many_arguments)]
-fn live_tick(
-    world: &mut LiveWorld,
+/// The state to publish: the controller's, with the measured base pose, centre of mass and
+/// soles in place of the plan where the world measures them (what a real robot's sensors
+/// give).
+fn published_state<P: Plant>(runner: &Runner<P>) -> std::borrow::Cow<'_, controller::State> {
+    match runner.plant().observation() {
+        None => std::borrow::Cow::Borrowed(runner.state()),
+        Some(o) => std::borrow::Cow::Owned(o.measured_state(runner.state())),
+    }
+}
+
+/// Where a live tick goes: the state service, and the log's queue.
+struct LiveSinks<'a> {
+    state: &'a ipc::StatePublisher,
+    log: Option<&'a mut dyn Observer>,
+}
+
+/// One tick of the live loop: input, the loop's tick, the log's queue, the state.
+fn live_tick<P: Plant>(
+    runner: &mut Runner<P>,
     guard: &mut InputGuard,
     input: &ipc::InputSubscriber,
-    state_pub: &ipc::StatePublisher,
-    logger: Option<&mut Logger<std::io::BufWriter<std::fs::File>>>,
+    sinks: LiveSinks<'_>,
     sample: &mut StateSample,
-    tick: u64,
     start: &clock::TickStart,
     stats: &clock::TickStats,
-) -> Result<(), LiveError> {
+) -> Result<(), LiveError>
+where
+    LiveError: From<P::Error>,
+{
     let mut refused = false;
     ipc::drain(input, |s| refused |= guard.offer(s, start.now_ns).is_err())?;
     let command: Command = guard.command(start.now_ns);
-    world.tick(&command)?;
-    let sim = world.sim_sample();
-    if let Some(l) = logger {
-        l.log_tick(&command, world.controller(), sim.as_ref())?;
+    runner.tick(&command)?;
+    if let Some(log) = sinks.log {
+        log.observe(&runner.view()).map_err(|e| LiveError::Settings(format!("log: {e}")))?;
     }
-    let state = world.published_state();
+    let state = published_state(runner);
+    let tick = state.tick;
     sample.fill(tick, &state);
     let mut flags = if guard.is_fresh() { health::INPUT_FRESH } else { health::WATCHDOG };
     if refused {
@@ -383,10 +468,11 @@ fn live_tick(
     if state.failures > 0 {
         flags |= health::CONTROLLER_FAILURE;
     }
-    if world.fell() {
+    let observation = runner.plant().observation();
+    if observation.is_some_and(|o| o.fell()) {
         flags |= health::FELL;
     }
-    match world.cop() {
+    match observation.and_then(|o| o.cop) {
         Some(c) => {
             sample.cop = [c.x, c.y];
             flags |= health::COP_MEASURED;
@@ -399,5 +485,5 @@ fn live_tick(
     counters.worst_lateness_ns = stats.worst_lateness_ns;
     counters.missed_deadlines = stats.missed;
     sample.counters = counters;
-    ipc::send(state_pub, *sample)
+    ipc::send(sinks.state, *sample)
 }

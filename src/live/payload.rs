@@ -11,8 +11,7 @@
 use iceoryx2::prelude::ZeroCopySend;
 use stepper::Phase;
 
-use crate::command::Command;
-use crate::controller::State;
+use crate::{Command, State};
 
 /// iceoryx2 type name of [`InputSample`].
 pub const INPUT_TYPE_NAME: &str = "headsteer::InputSample";
@@ -103,27 +102,23 @@ impl From<&wbik::Pose> for PoseSample {
 
 /// `StateSample::phase`: the stepper's phase.
 pub mod phase {
+    use stepper::Phase;
+
     /// The user steers.
-    pub const STEERING: u32 = 0;
+    pub const STEERING: u32 = Phase::Steering.code();
     /// The head is being stopped before a step.
-    pub const STOPPING: u32 = 1;
+    pub const STOPPING: u32 = Phase::Stopping.code();
     /// Chest and waist return to vertical.
-    pub const STRAIGHTENING: u32 = 2;
+    pub const STRAIGHTENING: u32 = Phase::Straightening.code();
     /// Walking a footstep plan.
-    pub const STEPPING: u32 = 3;
+    pub const STEPPING: u32 = Phase::Stepping.code();
     /// Stepping back to half-sitting (no safe step existed).
-    pub const RECOVERING: u32 = 4;
+    pub const RECOVERING: u32 = Phase::Recovering.code();
 }
 
-/// The wire code of a phase (see [`phase`]).
+/// The wire code of a phase (see [`phase`]; [`Phase::code`]).
 pub fn phase_code(p: Phase) -> u32 {
-    match p {
-        Phase::Steering => phase::STEERING,
-        Phase::Stopping => phase::STOPPING,
-        Phase::Straightening => phase::STRAIGHTENING,
-        Phase::Stepping => phase::STEPPING,
-        Phase::Recovering => phase::RECOVERING,
-    }
+    p.code()
 }
 
 /// `StateSample::health` flags.

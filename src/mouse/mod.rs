@@ -20,7 +20,7 @@ use std::path::PathBuf;
 use std::sync::mpsc;
 use std::time::Duration;
 
-use crate::command::Command;
+use crate::Command;
 use crate::live::clock::monotonic_ns;
 use crate::live::{InputSample, LiveError, ipc};
 

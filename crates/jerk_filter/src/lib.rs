@@ -98,7 +98,7 @@
 //! ```
 //! use jerk_filter::{FilterSettings, MinJerkFilter};
 //!
-//! let mut filter = MinJerkFilter::new(FilterSettings::default().axes(6))?;
+//! let mut filter = MinJerkFilter::new(FilterSettings::builder().axes(6).build()?)?;
 //! let smoothed = filter.step(&[1.0, 0.0, 0.0, 0.0, -0.5, 0.0])?;
 //! assert!(smoothed[0] > 0.0 && smoothed[0] < 1e-3);
 //! filter.stop();
@@ -144,12 +144,14 @@ pub enum Horizon {
 ///
 /// ```
 /// use jerk_filter::{Discretization, FilterSettings, Horizon};
-/// let s = FilterSettings::default()
+/// let s = FilterSettings::builder()
 ///     .duration(0.8)
 ///     .axes(6)
 ///     .discretization(Discretization::Paper)
-///     .horizon(Horizon::Receding);
+///     .horizon(Horizon::Receding)
+///     .build()?;
 /// assert_eq!(s.dt, 0.005);
+/// # Ok::<(), jerk_filter::FilterError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FilterSettings {
@@ -182,48 +184,68 @@ impl Default for FilterSettings {
 }
 
 impl FilterSettings {
+    /// A builder starting from the defaults.
+    pub fn builder() -> FilterSettingsBuilder {
+        FilterSettingsBuilder { settings: FilterSettings::default() }
+    }
+
+    /// A builder starting from these settings.
+    pub fn into_builder(self) -> FilterSettingsBuilder {
+        FilterSettingsBuilder { settings: self }
+    }
+}
+
+/// Builds [`FilterSettings`]; [`FilterSettingsBuilder::build`] validates.
+#[derive(Debug, Clone, Copy)]
+pub struct FilterSettingsBuilder {
+    settings: FilterSettings,
+}
+
+impl FilterSettingsBuilder {
     /// Sets the tick Δt, s.
-    #[must_use]
     pub fn dt(mut self, dt: f64) -> Self {
-        self.dt = dt;
+        self.settings.dt = dt;
         self
     }
 
     /// Sets the horizon / move duration D, s.
-    #[must_use]
     pub fn duration(mut self, duration: f64) -> Self {
-        self.duration = duration;
+        self.settings.duration = duration;
         self
     }
 
     /// Sets the number of axes.
-    #[must_use]
     pub fn axes(mut self, axes: usize) -> Self {
-        self.axes = axes;
+        self.settings.axes = axes;
         self
     }
 
     /// Sets the discretisation.
-    #[must_use]
     pub fn discretization(mut self, discretization: Discretization) -> Self {
-        self.discretization = discretization;
+        self.settings.discretization = discretization;
         self
     }
 
     /// Sets the horizon mode.
-    #[must_use]
     pub fn horizon(mut self, horizon: Horizon) -> Self {
-        self.horizon = horizon;
+        self.settings.horizon = horizon;
         self
     }
 
     /// Sets the stop time, s.
-    #[must_use]
     pub fn stop_time(mut self, stop_time: f64) -> Self {
-        self.stop_time = stop_time;
+        self.settings.stop_time = stop_time;
         self
     }
 
+    /// The settings, validated.
+    pub fn build(self) -> Result<FilterSettings, FilterError> {
+        self.settings.validate()?;
+        Ok(self.settings)
+    }
+}
+
+impl FilterSettings {
     /// Lag L of constant-horizon mode, s, as defined in the crate docs: 0.6·D − Δt/2 for
     /// `Exact`, 0.6·D − Δt for `Paper`. With the defaults 0.4975 s.
     pub fn lag(&self) -> f64 {
@@ -234,7 +256,8 @@ impl FilterSettings {
         0.6 * self.duration - tick
     }
 
-    fn validate(&self) -> Result<(), FilterError> {
+    /// Checks every field (the errors name the bad value).
+    pub fn validate(&self) -> Result<(), FilterError> {
         let positive = |x: f64| x.is_finite() && x > 0.0;
         if !positive(self.dt) {
             return Err(FilterError::InvalidTimeStep(self.dt));

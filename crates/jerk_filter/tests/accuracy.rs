@@ -13,9 +13,15 @@ const BOTH: [Discretization; 2] = [Discretization::Paper, Discretization::Exact]
 /// Output k is compared with the quintic at t = (k + 1)Δt, the time it belongs to.
 fn receding_error(disc: Discretization, dt: f64, ticks: usize, x0: f64, xf: f64) -> f64 {
     let duration = ticks as f64 * dt;
-    let settings =
-        FilterSettings::default().axes(1).dt(dt).duration(duration).horizon(Horizon::Receding);
-    let mut filter = MinJerkFilter::new(settings.discretization(disc)).unwrap();
+    let settings = FilterSettings::builder()
+        .axes(1)
+        .dt(dt)
+        .duration(duration)
+        .horizon(Horizon::Receding)
+        .discretization(disc)
+        .build()
+        .unwrap();
+    let mut filter = MinJerkFilter::new(settings).unwrap();
     filter.reset(&[x0]).unwrap();
     let mut worst: f64 = 0.0;
     for k in 0..ticks {
@@ -64,11 +70,13 @@ fn receding_paper_form_stays_sane_for_moves_of_a_few_ticks() {
     // overshoot over 2..=40 ticks: 1.14 % (8 ticks); the bound leaves a little room.
     for ticks in 2..=40 {
         let dt = 0.005;
-        let settings = FilterSettings::default()
+        let settings = FilterSettings::builder()
             .axes(1)
             .duration(ticks as f64 * dt)
             .horizon(Horizon::Receding)
-            .discretization(Discretization::Paper);
+            .discretization(Discretization::Paper)
+            .build()
+            .unwrap();
         let mut filter = MinJerkFilter::new(settings).unwrap();
         for k in 0..ticks {
             let x = filter.step(&[1.0]).unwrap()[0];
@@ -120,7 +128,7 @@ fn command(dt: f64) -> Vec<f64> {
 }
 
 fn constant_error(disc: Discretization, dt: f64) -> f64 {
-    let settings = FilterSettings::default().axes(1).dt(dt).discretization(disc);
+    let settings = FilterSettings { axes: 1, dt, discretization: disc, ..Default::default() };
     let mut filter = MinJerkFilter::new(settings).unwrap();
     let targets = command(dt);
     let reference = rk4_constant(settings.duration, dt, 50, &targets);
@@ -152,7 +160,7 @@ fn constant_paper_form_is_first_order_close_to_the_continuous_model() {
 
 /// Steady delay of the ramp response, s: after settling, y_k = c(kΔt − L).
 fn measured_lag(settings: FilterSettings) -> f64 {
-    let mut filter = MinJerkFilter::new(settings.axes(1)).unwrap();
+    let mut filter = MinJerkFilter::new(FilterSettings { axes: 1, ..settings }).unwrap();
     let ticks = (20.0 * settings.duration / settings.dt) as usize;
     let slope = 0.8;
     let mut lag = f64::NAN;
@@ -166,7 +174,7 @@ fn measured_lag(settings: FilterSettings) -> f64 {
 #[test]
 fn default_lag_matches_the_paper_and_the_analytic_value() {
     for disc in BOTH {
-        let settings = FilterSettings::default().discretization(disc);
+        let settings = FilterSettings { discretization: disc, ..Default::default() };
         let lag = measured_lag(settings);
         // Analytic: 0.6·D − Δt (paper; exact formula), 0.6·D − Δt/2 + ε (exact form;
         // ε ≈ −Δt⁴/(12D³) = −9e-11 s).
@@ -180,10 +188,14 @@ fn default_lag_matches_the_paper_and_the_analytic_value() {
     // −5.19e-8, −1.93e-9, −1.56e-11 s at D = 0.1, 0.3, 1.5 s, i.e. −Δt⁴/(12D³) to 0.3 %.
     let dt: f64 = 0.005;
     for d in [0.1, 0.3, 1.5] {
-        let exact = measured_lag(FilterSettings::default().duration(d));
+        let exact = measured_lag(FilterSettings { duration: d, ..Default::default() });
         let bound = dt.powi(4) / (10.0 * d.powi(3));
         assert!((exact - (0.6 * d - dt / 2.0)).abs() < bound, "D = {d}: lag {exact}");
-        let s = FilterSettings::default().duration(d).discretization(Discretization::Paper);
+        let s = FilterSettings {
+            duration: d,
+            discretization: Discretization::Paper,
+            ..Default::default()
+        };
         let paper = measured_lag(s);
         assert!((paper - (0.6 * d - dt)).abs() < 1e-9, "D = {d}: lag {paper}");
     }
@@ -215,19 +227,26 @@ fn paper_form_is_stable_exactly_below_eleven_over_fifty_four() {
 #[test]
 fn unstable_paper_settings_are_refused_and_stable_ones_converge() {
     let dt = 0.005;
-    let base = FilterSettings::default().axes(1).discretization(Discretization::Paper);
-    let at_limit = base.duration(dt / PAPER_STABILITY_LIMIT);
+    let base =
+        FilterSettings { axes: 1, discretization: Discretization::Paper, ..Default::default() };
+    let at_limit = FilterSettings { duration: dt / PAPER_STABILITY_LIMIT, ..base };
     assert!(matches!(MinJerkFilter::new(at_limit), Err(FilterError::UnstablePaperForm { .. })));
     assert!(matches!(
-        MinJerkFilter::new(base.duration(0.02)),
+        MinJerkFilter::new(FilterSettings { duration: 0.02, ..base }),
         Err(FilterError::UnstablePaperForm { .. })
     ));
     // The exact form and the receding paper form accept the same D.
-    assert!(MinJerkFilter::new(at_limit.discretization(Discretization::Exact)).is_ok());
-    assert!(MinJerkFilter::new(at_limit.horizon(Horizon::Receding)).is_ok());
+    assert!(
+        MinJerkFilter::new(FilterSettings { discretization: Discretization::Exact, ..at_limit })
+            .is_ok()
+    );
+    assert!(MinJerkFilter::new(FilterSettings { horizon: Horizon::Receding, ..at_limit }).is_ok());
     // Just inside the limit the iteration is slow to settle but it does converge.
-    let mut filter =
-        MinJerkFilter::new(base.duration(dt / (0.999 * PAPER_STABILITY_LIMIT))).unwrap();
+    let mut filter = MinJerkFilter::new(FilterSettings {
+        duration: dt / (0.999 * PAPER_STABILITY_LIMIT),
+        ..base
+    })
+    .unwrap();
     for _ in 0..40_000 {
         filter.step(&[1.0]).unwrap();
     }
@@ -239,9 +258,12 @@ fn paper_form_uses_the_printed_dt_squared() {
     // From rest at x = 1 with target 0: tick 1 gives a = −60Δt/D³; tick 2 gives x = 1 + Δt²·a
     // (the printed Δt², not Δt²/2) and v = Δt·a.
     let (dt, d) = (0.005, 0.5);
-    let mut filter = MinJerkFilter::new(
-        FilterSettings::default().axes(1).duration(d).discretization(Discretization::Paper),
-    )
+    let mut filter = MinJerkFilter::new(FilterSettings {
+        axes: 1,
+        duration: d,
+        discretization: Discretization::Paper,
+        ..Default::default()
+    })
     .unwrap();
     filter.reset(&[1.0]).unwrap();
     filter.step(&[0.0]).unwrap();

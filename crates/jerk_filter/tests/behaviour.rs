@@ -13,7 +13,7 @@ const MODES: [(Discretization, Horizon); 4] = [
 ];
 
 fn filter(disc: Discretization, horizon: Horizon, axes: usize) -> MinJerkFilter {
-    MinJerkFilter::new(FilterSettings::default().discretization(disc).horizon(horizon).axes(axes))
+    MinJerkFilter::new(FilterSettings { discretization: disc, horizon, axes, ..Default::default() })
         .unwrap()
 }
 
@@ -57,8 +57,12 @@ fn stop_from_full_speed_is_a_monotone_quintic_reaching_zero_at_stop_time() {
 #[test]
 fn stop_time_rounds_up_to_the_next_tick_and_stop_is_idempotent() {
     for (disc, horizon) in MODES {
-        let settings =
-            FilterSettings::default().discretization(disc).horizon(horizon).stop_time(0.2512);
+        let settings = FilterSettings::builder()
+            .discretization(disc)
+            .horizon(horizon)
+            .stop_time(0.2512)
+            .build()
+            .unwrap();
         let mut f = MinJerkFilter::new(settings).unwrap();
         f.reset(&[-1.0; 6]).unwrap();
         for k in 1..=51 {
@@ -140,13 +144,15 @@ fn defaults_are_as_documented() {
     assert_eq!(s.discretization, Discretization::Exact);
     assert_eq!(s.horizon, Horizon::Constant);
     assert_eq!(s.stop_time, 0.25);
-    let built = FilterSettings::default()
+    let built = FilterSettings::builder()
         .dt(0.01)
         .duration(0.8)
         .axes(3)
         .discretization(Discretization::Paper)
         .horizon(Horizon::Receding)
-        .stop_time(0.3);
+        .stop_time(0.3)
+        .build()
+        .unwrap();
     let f = MinJerkFilter::new(built).unwrap();
     assert_eq!(*f.settings(), built);
     assert_eq!((built.dt, built.duration, built.axes, built.stop_time), (0.01, 0.8, 3, 0.3));
@@ -157,34 +163,45 @@ fn defaults_are_as_documented() {
 fn invalid_settings_are_refused() {
     let d = FilterSettings::default();
     for bad in [0.0, -0.005, f64::NAN, f64::INFINITY] {
-        assert!(matches!(MinJerkFilter::new(d.dt(bad)), Err(FilterError::InvalidTimeStep(_))));
         assert!(matches!(
-            MinJerkFilter::new(d.duration(bad)),
+            MinJerkFilter::new(FilterSettings { dt: bad, ..d }),
+            Err(FilterError::InvalidTimeStep(_))
+        ));
+        assert!(matches!(
+            MinJerkFilter::new(FilterSettings { duration: bad, ..d }),
             Err(FilterError::InvalidDuration(_))
         ));
         assert!(matches!(
-            MinJerkFilter::new(d.stop_time(bad)),
+            MinJerkFilter::new(FilterSettings { stop_time: bad, ..d }),
             Err(FilterError::InvalidStopTime(_))
         ));
     }
-    assert_eq!(MinJerkFilter::new(d.axes(0)).unwrap_err(), FilterError::NoAxes);
+    assert_eq!(
+        MinJerkFilter::new(FilterSettings { axes: 0, ..d }).unwrap_err(),
+        FilterError::NoAxes
+    );
     assert!(matches!(
-        MinJerkFilter::new(d.duration(0.004)),
+        MinJerkFilter::new(FilterSettings { duration: 0.004, ..d }),
         Err(FilterError::ShorterThanTick { name: "duration", .. })
     ));
     assert!(matches!(
-        MinJerkFilter::new(d.stop_time(0.001)),
+        MinJerkFilter::new(FilterSettings { stop_time: 0.001, ..d }),
         Err(FilterError::ShorterThanTick { name: "stop_time", .. })
     ));
-    let message = MinJerkFilter::new(d.discretization(Discretization::Paper).duration(0.02))
-        .unwrap_err()
-        .to_string();
+    let message = MinJerkFilter::new(FilterSettings {
+        discretization: Discretization::Paper,
+        duration: 0.02,
+        ..d
+    })
+    .unwrap_err()
+    .to_string();
     assert!(message.contains("unstable"), "{message}");
 }
 
 #[test]
 fn receding_moves_restart_on_target_change_and_hold_at_the_end() {
-    let s = FilterSettings::default().axes(1).duration(0.1).horizon(Horizon::Receding);
+    let s =
+        FilterSettings { axes: 1, duration: 0.1, horizon: Horizon::Receding, ..Default::default() };
     let mut f = MinJerkFilter::new(s).unwrap();
     // Same target as the position: no movement.
     assert_eq!(f.step(&[0.0]).unwrap(), &[0.0]);

@@ -1,26 +1,27 @@
-//! `Controller` and the scenarios: the root package's composed controller.
+//! `Controller` and the scenarios: the `controller` crate's composed controller, run by its
+//! one loop in the kinematic world.
 
-use headsteer::stepper::Phase;
-use headsteer::{Command, Config, Controller as RsController, Scenario, State};
+use controller::{
+    Command, Config, Controller as RsController, ControllerError, Kinematic, Runner, Scenario,
+    State,
+};
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use runlog::{LogError, Logger, RunInfo};
+use stepper::Phase;
 use zmp_preview::{Foot, Footstep};
 
 use crate::convert;
 use crate::errors;
 
 /// Names of the stepping phases, indexed by the codes of ``Controller.run``'s ``phase``.
-pub const PHASES: [&str; 5] = ["steering", "stopping", "straightening", "stepping", "recovering"];
+pub fn phase_names() -> Vec<&'static str> {
+    Phase::ALL.map(Phase::name).to_vec()
+}
 
 pub fn phase_code(p: Phase) -> usize {
-    match p {
-        Phase::Steering => 0,
-        Phase::Stopping => 1,
-        Phase::Straightening => 2,
-        Phase::Stepping => 3,
-        Phase::Recovering => 4,
-    }
+    p.code() as usize
 }
 
 /// The robot config from optional paths: none → the built-in robot; `config` only → its
@@ -68,7 +69,7 @@ fn state_dict<'py>(py: Python<'py>, s: &State) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("head", convert::pose_array(py, &s.head))?;
     d.set_item("com", convert::array1(py, s.com.as_slice()))?;
     d.set_item("zmp", convert::array1(py, s.zmp.as_slice()))?;
-    d.set_item("phase", PHASES[phase_code(s.phase)])?;
+    d.set_item("phase", s.phase.name())?;
     d.set_item("steps", s.steps)?;
     d.set_item("filtered", convert::array1(py, &s.filtered))?;
     d.set_item("refused", s.refused)?;
@@ -90,7 +91,7 @@ fn state_dict<'py>(py: Python<'py>, s: &State) -> PyResult<Bound<'py, PyDict>> {
 /// the robot keeps standing.
 #[pyclass(module = "headsteer", unsendable)]
 pub struct Controller {
-    inner: RsController,
+    inner: Runner<Kinematic>,
 }
 
 #[pymethods]
@@ -99,19 +100,19 @@ impl Controller {
     #[pyo3(signature = (model = None, config = None))]
     fn new(model: Option<&str>, config: Option<&str>) -> PyResult<Controller> {
         let inner = RsController::new(load_config(model, config)?).map_err(errors::controller)?;
-        Ok(Controller { inner })
+        Ok(Controller { inner: Runner::new(inner, Kinematic) })
     }
 
     /// The joint names, in the order of ``q``.
     #[getter]
     fn joint_names(&self) -> Vec<String> {
-        self.inner.config().robot.model.joint_names().map(str::to_string).collect()
+        self.inner.controller().config().robot.model.joint_names().map(str::to_string).collect()
     }
 
     /// Control period (s) of one ``tick``: 0.005 unless the config says otherwise.
     #[getter]
     fn dt(&self) -> f64 {
-        self.inner.config().controller.dt
+        self.inner.controller().config().controller.dt
     }
 
     /// One 5 ms tick. Returns a new dict: ``t`` (s), ``q`` (nq,) rad, ``base`` and ``head``
@@ -124,7 +125,7 @@ impl Controller {
         command: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let cmd = command_of(command)?;
-        let s = self.inner.tick(&cmd);
+        let s = self.inner.tick(&cmd).map_err(errors::controller)?.state;
         state_dict(py, s)
     }
 
@@ -146,19 +147,20 @@ impl Controller {
         let (t, flat) = convert::rows(commands, "commands", 6)?;
         let inner = &mut self.inner;
         let states = py
-            .detach(|| -> Result<Vec<State>, headsteer::LogError> {
-                let info = headsteer::RunInfo::new(name, "run from Python", "kinematic");
+            .detach(|| -> Result<Vec<State>, LogError> {
+                let info = RunInfo::new(name, "run from Python", controller::KINEMATIC);
+                let config = inner.controller().config().clone();
                 let mut logger = log
-                    .map(|p| headsteer::Logger::create(p, inner, &info, Default::default()))
+                    .map(|p| Logger::create(p, &config, &inner.view(), &info, Default::default()))
                     .transpose()?;
                 let mut states = Vec::with_capacity(t);
                 for k in 0..t {
                     let mut axes = [0.0; 6];
                     axes.copy_from_slice(&flat[k * 6..k * 6 + 6]);
-                    let cmd = Command::new(axes);
-                    states.push(inner.tick(&cmd).clone());
+                    let tick = inner.tick(&Command::new(axes))?;
+                    states.push(tick.state.clone());
                     if let Some(l) = logger.as_mut() {
-                        l.log_tick(&cmd, inner, None)?;
+                        l.log_tick(&tick)?;
                     }
                 }
                 if let Some(l) = logger {
@@ -167,7 +169,7 @@ impl Controller {
                 Ok(states)
             })
             .map_err(|e| errors::headsteer_error(e.to_string()))?;
-        let nq = self.inner.config().robot.model.nq();
+        let nq = self.inner.controller().config().robot.model.nq();
         let d = PyDict::new(py);
         d.set_item("t", PyArray1::from_iter(py, states.iter().map(|s| s.time)))?;
         d.set_item("q", convert::array2(py, t, nq, |i, j| states[i].q[j]))?;
@@ -186,11 +188,12 @@ impl Controller {
             "phase",
             PyArray1::from_iter(py, states.iter().map(|s| phase_code(s.phase) as i64)),
         )?;
-        d.set_item("phase_names", PHASES.to_vec())?;
+        d.set_item("phase_names", phase_names())?;
         d.set_item("steps", PyArray1::from_iter(py, states.iter().map(|s| s.steps as i64)))?;
         d.set_item("refused", PyArray1::from_iter(py, states.iter().map(|s| s.refused)))?;
-        d.set_item("footsteps", footsteps(py, self.inner.executed_footsteps()))?;
-        d.set_item("planned_footsteps", footsteps(py, self.inner.planned_footsteps()))?;
+        let ctl = self.inner.controller();
+        d.set_item("footsteps", footsteps(py, ctl.executed_footsteps()))?;
+        d.set_item("planned_footsteps", footsteps(py, ctl.planned_footsteps()))?;
         Ok(d)
     }
 
@@ -208,7 +211,7 @@ pub fn scenario<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray
         Scenario::builtin(name)
     } else if std::path::Path::new(name).exists() {
         std::fs::read_to_string(name)
-            .map_err(|e| headsteer::ControllerError::Scenario(format!("{name}: {e}")))
+            .map_err(|e| ControllerError::Scenario(format!("{name}: {e}")))
             .and_then(|text| Scenario::parse(name, &text))
     } else {
         Scenario::builtin(name)

@@ -137,14 +137,14 @@ pub fn config_message(msg: &str) -> PyErr {
 }
 
 /// An error of the composed controller or of a scenario.
-pub fn controller(e: headsteer::ControllerError) -> PyErr {
-    use headsteer::ControllerError as E;
+pub fn controller(e: controller::ControllerError) -> PyErr {
+    use controller::ControllerError as E;
     match e {
         E::Model(m) => model(m),
         E::Ik(i) => ik(i),
         E::Filter(f) => filter(f),
         E::Preview(p) => preview(p),
-        E::Stepper(_) | E::Config(_) => ConfigError::new_err(e.to_string()),
+        E::Stepper(_) | E::Config(_) | E::Settings(_) => ConfigError::new_err(e.to_string()),
         E::Command(_) => pyo3::exceptions::PyValueError::new_err(e.to_string()),
         E::Scenario(_) => ScenarioError::new_err(e.to_string()),
     }

@@ -75,13 +75,15 @@ impl MinJerkFilter {
                 )));
             }
         };
-        let settings = FilterSettings::default()
+        let settings = FilterSettings::builder()
             .duration(duration)
             .dt(dt)
             .axes(axes)
             .discretization(discretization)
             .horizon(horizon)
-            .stop_time(stop_time);
+            .stop_time(stop_time)
+            .build()
+            .map_err(errors::filter)?;
         let inner = jerk_filter::MinJerkFilter::new(settings).map_err(errors::filter)?;
         Ok(MinJerkFilter { inner })
     }

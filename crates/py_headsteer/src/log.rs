@@ -1,14 +1,14 @@
-//! `read_log`: a run's MCAP file as dicts of numpy arrays (`headsteer::log::LogFile`).
+//! `read_log`: a run's MCAP file as dicts of numpy arrays (`runlog::LogFile`).
 
-use headsteer::log::{LogError, LogFile};
 use numpy::{PyArray1, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use runlog::{LogError, LogFile};
 
 use crate::convert;
 use crate::errors;
 
-fn pose_matrix(p: &headsteer::log::Pose) -> nalgebra::Matrix4<f64> {
+fn pose_matrix(p: &runlog::Pose) -> nalgebra::Matrix4<f64> {
     let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
         p.orientation.w,
         p.orientation.x,
@@ -28,7 +28,7 @@ fn poses<'py>(py: Python<'py>, m: &[nalgebra::Matrix4<f64>]) -> Bound<'py, PyArr
 
 fn inputs<'py>(
     py: Python<'py>,
-    msgs: &[headsteer::log::InputMsg],
+    msgs: &[runlog::InputMsg],
     dt: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -92,7 +92,7 @@ pub fn read_log<'py>(py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyDict>
     )?;
     state.set_item("zmp", convert::array2(py, n, 2, |i, j| [st[i].zmp.x, st[i].zmp.y][j]))?;
     state.set_item("q", convert::array2(py, n, nq, |i, j| st[i].q[j]))?;
-    let m = |f: &dyn Fn(&headsteer::log::ControllerStateMsg) -> &headsteer::log::Pose| {
+    let m = |f: &dyn Fn(&runlog::ControllerStateMsg) -> &runlog::Pose| {
         st.iter().map(|s| pose_matrix(f(s))).collect::<Vec<_>>()
     };
     state.set_item("base", poses(py, &m(&|s| &s.base)))?;
@@ -108,7 +108,7 @@ pub fn read_log<'py>(py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyDict>
         "planned",
         convert::array2(py, planned.len(), 4, |i, j| {
             let s = &planned[i];
-            let right = matches!(s.foot, headsteer::log::FootName::Right);
+            let right = matches!(s.foot, runlog::FootName::Right);
             [f64::from(u8::from(right)), s.position.x, s.position.y, s.yaw][j]
         }),
     )?;

@@ -135,13 +135,15 @@ impl PreviewController {
         r: f64,
         gravity: f64,
     ) -> PyResult<PreviewController> {
-        let settings = PreviewSettings::default()
+        let settings = PreviewSettings::builder()
             .com_height(com_height)
             .dt(dt)
             .preview_steps(preview_steps)
             .q(q)
             .r(r)
-            .gravity(gravity);
+            .gravity(gravity)
+            .build()
+            .map_err(errors::preview)?;
         // Long horizons (up to 100 000 samples) take a while: release the GIL.
         let gains = py.detach(move || PreviewGains::compute(&settings)).map_err(errors::preview)?;
         Ok(PreviewController { gains: Arc::new(gains) })

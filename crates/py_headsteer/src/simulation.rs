@@ -1,17 +1,18 @@
-//! `Simulation`: the controller driving the Rapier world (root package `headsteer::sim`).
+//! `Simulation`: the controller driving the Rapier world (the `simulation` crate).
 
-use headsteer::sim_rapier::{FallReason, SimError};
-use headsteer::{
-    Command, Logger, RunInfo, Simulation as RsSimulation, SimulationError, SimulationSettings,
-    Trajectory, scene_by_name,
-};
+use controller::Command;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{PyArray1, PyArray2, PyArray3, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use runlog::{LogError, Logger, RunInfo};
+use sim_rapier::{FallReason, SimError};
+use simulation::{
+    Simulation as RsSimulation, SimulationError, SimulationSettings, Trajectory, scene_by_name,
+};
 
-use crate::controller::{PHASES, load_config, phase_code};
+use crate::controller::{load_config, phase_code, phase_names};
 use crate::convert;
 use crate::errors;
 
@@ -20,6 +21,24 @@ fn fall_text(r: &FallReason) -> String {
         FallReason::BaseTooLow { height } => format!("base too low ({height:.3} m)"),
         FallReason::Tilted { angle } => format!("base tilted ({angle:.3} rad)"),
         FallReason::LinkTouchedGround { link } => format!("link '{link}' touched the ground"),
+    }
+}
+
+/// Why a run from Python stopped.
+enum RunFailed {
+    Sim(SimulationError),
+    Log(LogError),
+}
+
+impl From<SimulationError> for RunFailed {
+    fn from(e: SimulationError) -> Self {
+        RunFailed::Sim(e)
+    }
+}
+
+impl From<LogError> for RunFailed {
+    fn from(e: LogError) -> Self {
+        RunFailed::Log(e)
     }
 }
 
@@ -35,26 +54,28 @@ fn run_ticks(
     t: usize,
     flat: &[f64],
     log: Option<(&str, &str, &str)>,
-) -> Result<Run, SimulationError> {
+) -> Result<Run, RunFailed> {
+    let runner = sim.runner_mut();
     let mut logger = match log {
         Some((path, name, scene)) => {
             // The scene's name goes into the metadata: `headsteer replay` rebuilds the world.
-            let info = RunInfo::new(name, "run from Python", headsteer::sim::WORLD).scene(scene);
-            Some(Logger::create(path, sim.controller(), &info, Default::default())?)
+            let info = RunInfo::new(name, "run from Python", simulation::WORLD).scene(scene);
+            let config = runner.controller().config().clone();
+            Some(Logger::create(path, &config, &runner.view(), &info, Default::default())?)
         }
         None => None,
     };
-    let mut run = Run { traj: Trajectory::for_run(sim, t), refused: Vec::with_capacity(t) };
+    let nq = runner.state().q.len();
+    let mut run = Run { traj: Trajectory::with_capacity(nq, t), refused: Vec::with_capacity(t) };
     for k in 0..t {
         let mut axes = [0.0; 6];
         axes.copy_from_slice(&flat[k * 6..k * 6 + 6]);
-        let cmd = Command::new(axes);
         // Tick by tick, so that each tick's `refused` and the log see the state of that tick.
-        sim.tick(&cmd)?;
-        run.traj.push(sim, &cmd);
-        run.refused.push(sim.state().refused);
+        let tick = runner.tick(&Command::new(axes))?;
+        run.traj.push(&tick);
+        run.refused.push(tick.state.refused);
         if let Some(l) = logger.as_mut() {
-            l.log_tick(&cmd, sim.controller(), Some(&sim.sim_sample()))?;
+            l.log_tick(&tick)?;
         }
     }
     if let Some(l) = logger {
@@ -81,7 +102,13 @@ fn sim_error(e: SimulationError) -> PyErr {
             errors::model_message(&e.to_string())
         }
         SimulationError::World(_) => errors::simulation(e.to_string()),
-        SimulationError::Log(_) => errors::headsteer_error(e.to_string()),
+    }
+}
+
+fn run_error(e: RunFailed) -> PyErr {
+    match e {
+        RunFailed::Sim(e) => sim_error(e),
+        RunFailed::Log(e) => errors::headsteer_error(e.to_string()),
     }
 }
 
@@ -130,7 +157,7 @@ fn run_dict<'py>(py: Python<'py>, sim: &RsSimulation, run: &Run) -> PyResult<Bou
     d.set_item("fallen", PyArray1::from_slice(py, &tr.fell))?;
     d.set_item("steps", PyArray1::from_iter(py, tr.steps.iter().map(|&s| s as i64)))?;
     d.set_item("phase", PyArray1::from_iter(py, tr.phase.iter().map(|&p| phase_code(p) as i64)))?;
-    d.set_item("phase_names", PHASES.to_vec())?;
+    d.set_item("phase_names", phase_names())?;
     d.set_item("refused", PyArray1::from_slice(py, &run.refused))?;
     let fall = sim.measurement().fall.as_ref();
     d.set_item("fell", fall.is_some())?;
@@ -175,7 +202,7 @@ impl Simulation {
     ) -> PyResult<Bound<'py, PyDict>> {
         let (inner, scene) = (&mut self.inner, self.scene.as_str());
         let log = log.map(|p| (p, name, scene));
-        let run = py.detach(|| run_ticks(inner, t, &flat, log)).map_err(sim_error)?;
+        let run = py.detach(|| run_ticks(inner, t, &flat, log)).map_err(run_error)?;
         run_dict(py, &self.inner, &run)
     }
 }

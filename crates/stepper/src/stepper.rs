@@ -33,6 +33,45 @@ pub enum Phase {
     Recovering,
 }
 
+impl Phase {
+    /// Every phase, in the order of their codes ([`Phase::code`]).
+    pub const ALL: [Phase; 5] = [
+        Phase::Steering,
+        Phase::Stopping,
+        Phase::Straightening,
+        Phase::Stepping,
+        Phase::Recovering,
+    ];
+
+    /// The phase's name in logs, reports and Python: `steering`, `stopping`, `straightening`,
+    /// `stepping`, `recovering`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Phase::Steering => "steering",
+            Phase::Stopping => "stopping",
+            Phase::Straightening => "straightening",
+            Phase::Stepping => "stepping",
+            Phase::Recovering => "recovering",
+        }
+    }
+
+    /// The phase called `name` ([`Phase::name`]).
+    pub fn from_name(name: &str) -> Option<Phase> {
+        Phase::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// The phase's wire code: its index in [`Phase::ALL`] (0 steering … 4 recovering).
+    pub const fn code(self) -> u32 {
+        match self {
+            Phase::Steering => 0,
+            Phase::Stopping => 1,
+            Phase::Straightening => 2,
+            Phase::Stepping => 3,
+            Phase::Recovering => 4,
+        }
+    }
+}
+
 /// One tick's input. World frame, SI units, angles in radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepperInput {

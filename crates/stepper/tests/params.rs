@@ -112,12 +112,12 @@ fn step_scales() {
 fn defaults_fit_the_default_gait() {
     let p = StepperParams::default();
     assert_eq!(p.check_gait(&GaitSettings::default()), Ok(()));
-    let short = GaitSettings::default().max_step_length(0.3);
+    let short = GaitSettings { max_step_length: 0.3, ..Default::default() };
     assert!(matches!(p.check_gait(&short), Err(StepperError::IncompatibleGait(_))));
-    let stiff = GaitSettings::default().max_relative_yaw(0.5);
+    let stiff = GaitSettings { max_relative_yaw: 0.5, ..Default::default() };
     assert!(p.check_gait(&stiff).is_err());
-    let big = GaitSettings::default().sole_length(0.25);
+    let big = GaitSettings { sole_length: 0.25, ..Default::default() };
     assert!(p.check_gait(&big).is_err());
-    let gap = GaitSettings::default().min_sole_gap(0.02);
+    let gap = GaitSettings { min_sole_gap: 0.02, ..Default::default() };
     assert!(p.check_gait(&gap).is_err());
 }

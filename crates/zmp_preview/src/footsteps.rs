@@ -26,12 +26,45 @@ pub enum Foot {
 }
 
 impl Foot {
+    /// Both feet, left first: the order of every per-foot array (`[T; 2]`, indexed by a
+    /// `Foot`) in the workspace.
+    pub const ALL: [Foot; 2] = [Foot::Left, Foot::Right];
+
+    /// Position in [`Foot::ALL`]: 0 for the left foot, 1 for the right.
+    pub const fn index(self) -> usize {
+        match self {
+            Foot::Left => 0,
+            Foot::Right => 1,
+        }
+    }
+
+    /// `"left"` or `"right"`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Foot::Left => "left",
+            Foot::Right => "right",
+        }
+    }
+
     /// The other foot.
     pub fn other(self) -> Foot {
         match self {
             Foot::Left => Foot::Right,
             Foot::Right => Foot::Left,
         }
+    }
+}
+
+impl<T> std::ops::Index<Foot> for [T; 2] {
+    type Output = T;
+    fn index(&self, foot: Foot) -> &T {
+        &self[foot.index()]
+    }
+}
+
+impl<T> std::ops::IndexMut<Foot> for [T; 2] {
+    fn index_mut(&mut self, foot: Foot) -> &mut T {
+        &mut self[foot.index()]
     }
 }
 
@@ -220,13 +253,39 @@ impl Default for GaitSettings {
     }
 }
 
+impl GaitSettings {
+    /// A builder starting from the defaults.
+    pub fn builder() -> GaitSettingsBuilder {
+        GaitSettingsBuilder { settings: GaitSettings::default() }
+    }
+
+    /// A builder starting from these settings.
+    pub fn into_builder(self) -> GaitSettingsBuilder {
+        GaitSettingsBuilder { settings: self }
+    }
+}
+
+/// Builds [`GaitSettings`]; [`GaitSettingsBuilder::build`] validates.
+#[derive(Debug, Clone, Copy)]
+pub struct GaitSettingsBuilder {
+    settings: GaitSettings,
+}
+
+impl GaitSettingsBuilder {
+    /// The settings, validated.
+    pub fn build(self) -> Result<GaitSettings, PreviewError> {
+        self.settings.validate()?;
+        Ok(self.settings)
+    }
+}
+
 macro_rules! builder {
     ($($(#[$doc:meta])* $name:ident;)*) => {
-        impl GaitSettings {
+        impl GaitSettingsBuilder {
             $(
                 $(#[$doc])*
                 pub fn $name(mut self, value: f64) -> Self {
-                    self.$name = value;
+                    self.settings.$name = value;
                     self
                 }
             )*

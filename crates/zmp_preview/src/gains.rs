@@ -33,8 +33,9 @@ pub const MAX_PREVIEW_STEPS: usize = 100_000;
 ///
 /// ```
 /// use zmp_preview::PreviewSettings;
-/// let s = PreviewSettings::default().com_height(0.8).preview_steps(320);
-/// assert!(s.validate().is_ok());
+/// let s = PreviewSettings::builder().com_height(0.8).preview_steps(320).build()?;
+/// assert_eq!(s.dt, 0.005);
+/// # Ok::<(), zmp_preview::PreviewError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PreviewSettings {
@@ -73,47 +74,73 @@ impl Default for PreviewSettings {
 }
 
 impl PreviewSettings {
+    /// A builder starting from the defaults.
+    pub fn builder() -> PreviewSettingsBuilder {
+        PreviewSettingsBuilder { settings: PreviewSettings::default() }
+    }
+
+    /// A builder starting from these settings.
+    pub fn into_builder(self) -> PreviewSettingsBuilder {
+        PreviewSettingsBuilder { settings: self }
+    }
+}
+
+/// Builds [`PreviewSettings`]; [`PreviewSettingsBuilder::build`] validates.
+#[derive(Debug, Clone, Copy)]
+pub struct PreviewSettingsBuilder {
+    settings: PreviewSettings,
+}
+
+impl PreviewSettingsBuilder {
     /// Sets the CoM height z_c (m).
     pub fn com_height(mut self, com_height: f64) -> Self {
-        self.com_height = com_height;
+        self.settings.com_height = com_height;
         self
     }
     /// Sets the sampling period Δt (s).
     pub fn dt(mut self, dt: f64) -> Self {
-        self.dt = dt;
+        self.settings.dt = dt;
         self
     }
     /// Sets the preview horizon N (samples).
     pub fn preview_steps(mut self, preview_steps: usize) -> Self {
-        self.preview_steps = preview_steps;
+        self.settings.preview_steps = preview_steps;
         self
     }
     /// Sets the ZMP-error weight Q.
     pub fn q(mut self, q: f64) -> Self {
-        self.q = q;
+        self.settings.q = q;
         self
     }
     /// Sets the jerk-increment weight R.
     pub fn r(mut self, r: f64) -> Self {
-        self.r = r;
+        self.settings.r = r;
         self
     }
     /// Sets gravity g (m/s²).
     pub fn gravity(mut self, gravity: f64) -> Self {
-        self.gravity = gravity;
+        self.settings.gravity = gravity;
         self
     }
     /// Sets the Riccati convergence tolerance (relative change).
     pub fn riccati_tolerance(mut self, tolerance: f64) -> Self {
-        self.riccati_tolerance = tolerance;
+        self.settings.riccati_tolerance = tolerance;
         self
     }
     /// Sets the Riccati iteration limit.
     pub fn riccati_max_iterations(mut self, iterations: usize) -> Self {
-        self.riccati_max_iterations = iterations;
+        self.settings.riccati_max_iterations = iterations;
         self
     }
 
+    /// The settings, validated.
+    pub fn build(self) -> Result<PreviewSettings, PreviewError> {
+        self.settings.validate()?;
+        Ok(self.settings)
+    }
+}
+
+impl PreviewSettings {
     /// Checks every setting: z_c, Δt, g, R and Q finite and positive (Q = 0 leaves the ZMP
     /// error unobserved, so the Riccati equation has no stabilising solution),
     /// `1 ≤ N ≤ MAX_PREVIEW_STEPS`, tolerance in (0, 1), at least one iteration.

@@ -64,10 +64,10 @@ mod walker;
 pub use cart_table::CartTable;
 pub use error::{PreviewError, StepFault};
 pub use footsteps::{
-    Feet, Foot, FootPose, FootRate, Footstep, GaitSettings, MAX_PHASE_DURATION, SupportPhase,
-    SwingTrajectory, wrap_angle,
+    Feet, Foot, FootPose, FootRate, Footstep, GaitSettings, GaitSettingsBuilder,
+    MAX_PHASE_DURATION, SupportPhase, SwingTrajectory, wrap_angle,
 };
-pub use gains::{MAX_PREVIEW_STEPS, PreviewGains, PreviewSettings};
+pub use gains::{MAX_PREVIEW_STEPS, PreviewGains, PreviewSettings, PreviewSettingsBuilder};
 pub use polygon::{ConvexPolygon, MAX_VERTICES, support_polygon};
 pub use walker::{
     ComState, Pattern, PatternSample, PreviewWalker, SETTLE_TIMEOUT, TrackSample, generate,

@@ -39,13 +39,15 @@ fn scipy_reference() -> BTreeMap<String, Case> {
 }
 
 fn settings_of(case: &Case) -> PreviewSettings {
-    PreviewSettings::default()
+    PreviewSettings::builder()
         .com_height(case.get("com_height", 0))
         .dt(case.get("dt", 0))
         .preview_steps(case.get("preview_steps", 0) as usize)
         .q(case.get("q", 0))
         .r(case.get("r", 0))
         .gravity(case.get("gravity", 0))
+        .build()
+        .unwrap()
 }
 
 /// Largest relative difference between the Rust and scipy gains. Measured (worst of the two
@@ -136,7 +138,8 @@ fn preview_gain_has_the_published_shape() {
 /// 20 s horizon).
 #[test]
 fn preview_gains_sum_to_minus_position_gain() {
-    let g = PreviewGains::compute(&PreviewSettings::default().preview_steps(4000)).unwrap();
+    let g = PreviewGains::compute(&PreviewSettings { preview_steps: 4000, ..Default::default() })
+        .unwrap();
     let sum: f64 = g.gp.iter().sum();
     assert!(((g.gx[0] + sum) / g.gx[0]).abs() < 1e-9, "Gx0 {} ΣGp {sum}", g.gx[0]);
     // Truncated at 1.6 s the sum is short by a fraction of a percent only.
@@ -212,23 +215,30 @@ fn tracks_a_zmp_step() {
 fn bad_settings_are_rejected() {
     let d = PreviewSettings::default();
     let cases: Vec<(PreviewSettings, &str)> = vec![
-        (d.com_height(0.0), "com_height"),
-        (d.com_height(-0.8), "com_height"),
-        (d.com_height(f64::NAN), "com_height"),
-        (d.dt(0.0), "dt"),
-        (d.dt(f64::INFINITY), "dt"),
-        (d.preview_steps(0), "preview_steps"),
-        (d.preview_steps(zmp_preview::MAX_PREVIEW_STEPS + 1), "preview_steps"),
-        (d.r(0.0), "r"),
-        (d.r(-1e-6), "r"),
-        (d.q(-1.0), "q"),
-        (d.q(0.0), "q"),
-        (d.gravity(0.0), "gravity"),
-        (d.gravity(f64::NAN), "gravity"),
-        (d.riccati_tolerance(0.0), "riccati_tolerance"),
-        (d.riccati_max_iterations(0), "riccati_max_iterations"),
+        (PreviewSettings { com_height: 0.0, ..d }, "com_height"),
+        (PreviewSettings { com_height: -0.8, ..d }, "com_height"),
+        (PreviewSettings { com_height: f64::NAN, ..d }, "com_height"),
+        (PreviewSettings { dt: 0.0, ..d }, "dt"),
+        (PreviewSettings { dt: f64::INFINITY, ..d }, "dt"),
+        (PreviewSettings { preview_steps: 0, ..d }, "preview_steps"),
+        (
+            PreviewSettings { preview_steps: zmp_preview::MAX_PREVIEW_STEPS + 1, ..d },
+            "preview_steps",
+        ),
+        (PreviewSettings { r: 0.0, ..d }, "r"),
+        (PreviewSettings { r: -1e-6, ..d }, "r"),
+        (PreviewSettings { q: -1.0, ..d }, "q"),
+        (PreviewSettings { q: 0.0, ..d }, "q"),
+        (PreviewSettings { gravity: 0.0, ..d }, "gravity"),
+        (PreviewSettings { gravity: f64::NAN, ..d }, "gravity"),
+        (PreviewSettings { riccati_tolerance: 0.0, ..d }, "riccati_tolerance"),
+        (PreviewSettings { riccati_max_iterations: 0, ..d }, "riccati_max_iterations"),
     ];
     for (s, field) in cases {
+        match s.into_builder().build() {
+            Err(PreviewError::InvalidSetting { name, .. }) => assert_eq!(name, field),
+            other => panic!("builder, {field}: expected InvalidSetting, got {other:?}"),
+        }
         match PreviewGains::compute(&s) {
             Err(PreviewError::InvalidSetting { name, .. }) => assert_eq!(name, field),
             other => panic!("{field}: expected InvalidSetting, got {other:?}"),
@@ -238,7 +248,7 @@ fn bad_settings_are_rejected() {
 
 #[test]
 fn riccati_not_converging_is_an_error() {
-    let s = PreviewSettings::default().riccati_max_iterations(3);
+    let s = PreviewSettings { riccati_max_iterations: 3, ..Default::default() };
     match PreviewGains::compute(&s) {
         Err(PreviewError::RiccatiNotConverged { iterations: 3, change }) => {
             assert!(change > s.riccati_tolerance);
@@ -266,8 +276,8 @@ proptest! {
         log_r in -8.0f64..-3.0,
         q in 0.1f64..10.0,
     ) {
-        let s = PreviewSettings::default()
-            .com_height(zc).dt(dt).r(10f64.powf(log_r)).q(q).preview_steps(50);
+        let s = PreviewSettings::builder()
+            .com_height(zc).dt(dt).r(10f64.powf(log_r)).q(q).preview_steps(50).build().unwrap();
         let g = PreviewGains::compute(&s).unwrap();
         prop_assert!(g.residual() < 1e-10, "residual {:e}", g.residual());
         prop_assert!(closed_loop_radius(&g) < 1.0);

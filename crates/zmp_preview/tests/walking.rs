@@ -511,7 +511,7 @@ fn overlap_during_the_swing_is_rejected() {
         other => panic!("{other:?}"),
     }
     // With a 1 cm gap required, a step landing 5 mm from the support sole is rejected too.
-    let strict = GaitSettings::default().min_sole_gap(0.01);
+    let strict = GaitSettings { min_sole_gap: 0.01, ..Default::default() };
     let mut w = PreviewWalker::new(gains(), &strict, at_rest(), stance()).unwrap();
     let near = Footstep::new(Foot::Left, 0.0, -0.095 + 0.14 + 0.005, 0.0);
     assert!(matches!(fault_of(w.push_footstep(near).unwrap_err()), StepFault::SoleOverlap { .. }));
@@ -566,20 +566,20 @@ fn bad_walker_input_is_rejected() {
         Err(PreviewError::NonFinite { .. })
     ));
     let bad_gaits = [
-        (gait.single_support(0.0), "single_support"),
-        (gait.double_support(-0.1), "double_support"),
-        (gait.initial_double_support(f64::NAN), "initial_double_support"),
-        (gait.final_double_support(0.001), "final_double_support"),
-        (gait.final_double_support(61.0), "final_double_support"),
-        (gait.step_height(-0.01), "step_height"),
-        (gait.sole_length(0.0), "sole_length"),
-        (gait.sole_width(f64::INFINITY), "sole_width"),
-        (gait.max_step_length(0.0), "max_step_length"),
-        (gait.max_relative_yaw(4.0), "max_relative_yaw"),
-        (gait.max_step_rise(-1.0), "max_step_rise"),
-        (gait.min_sole_gap(f64::NAN), "min_sole_gap"),
-        (gait.settle_position_tolerance(0.0), "settle_position_tolerance"),
-        (gait.settle_velocity_tolerance(-1.0), "settle_velocity_tolerance"),
+        (GaitSettings { single_support: 0.0, ..gait }, "single_support"),
+        (GaitSettings { double_support: -0.1, ..gait }, "double_support"),
+        (GaitSettings { initial_double_support: f64::NAN, ..gait }, "initial_double_support"),
+        (GaitSettings { final_double_support: 0.001, ..gait }, "final_double_support"),
+        (GaitSettings { final_double_support: 61.0, ..gait }, "final_double_support"),
+        (GaitSettings { step_height: -0.01, ..gait }, "step_height"),
+        (GaitSettings { sole_length: 0.0, ..gait }, "sole_length"),
+        (GaitSettings { sole_width: f64::INFINITY, ..gait }, "sole_width"),
+        (GaitSettings { max_step_length: 0.0, ..gait }, "max_step_length"),
+        (GaitSettings { max_relative_yaw: 4.0, ..gait }, "max_relative_yaw"),
+        (GaitSettings { max_step_rise: -1.0, ..gait }, "max_step_rise"),
+        (GaitSettings { min_sole_gap: f64::NAN, ..gait }, "min_sole_gap"),
+        (GaitSettings { settle_position_tolerance: 0.0, ..gait }, "settle_position_tolerance"),
+        (GaitSettings { settle_velocity_tolerance: -1.0, ..gait }, "settle_velocity_tolerance"),
     ];
     for (g, field) in bad_gaits {
         match PreviewWalker::new(gains(), &g, at_rest(), stance()) {

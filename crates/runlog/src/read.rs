@@ -9,7 +9,7 @@ use wbik::{Robot, RobotConfig};
 
 use super::msg::{ControllerStateMsg, FootstepsMsg, InputMsg, LogMsg, SimMeasuredMsg};
 use super::{FORMAT, LogError, META_NAME, schema, topics};
-use crate::config::Config;
+use controller::Config;
 
 /// The run metadata record ([`META_NAME`]).
 #[derive(Debug, Clone, PartialEq)]
@@ -66,9 +66,9 @@ impl RunMeta {
     /// The robot stored in the file.
     pub fn robot(&self) -> Result<Robot, LogError> {
         let config = RobotConfig::from_toml_str(&self.robot_toml, None)
-            .map_err(crate::error::ControllerError::from)?;
+            .map_err(controller::ControllerError::from)?;
         Ok(Robot::from_parts(&self.robot_urdf, config)
-            .map_err(crate::error::ControllerError::from)?)
+            .map_err(controller::ControllerError::from)?)
     }
 
     /// The controller configuration stored in the file (as [`Config::from_robot`] builds it

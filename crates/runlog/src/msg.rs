@@ -8,9 +8,7 @@ use serde::{Deserialize, Serialize};
 use stepper::Phase;
 use zmp_preview::{Foot, FootPose, Footstep, SupportPhase};
 
-use super::SimSample;
-use crate::command::Command;
-use crate::controller::State;
+use controller::{Command, Observation, State};
 
 /// A time stamp: seconds and nanoseconds (Foxglove's `time`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -206,22 +204,9 @@ pub struct ControllerStateMsg {
     pub failures: u64,
 }
 
-/// The log name of a phase.
+/// The log name of a phase ([`Phase::name`]).
 pub fn phase_name(p: Phase) -> &'static str {
-    match p {
-        Phase::Steering => "steering",
-        Phase::Stopping => "stopping",
-        Phase::Straightening => "straightening",
-        Phase::Stepping => "stepping",
-        Phase::Recovering => "recovering",
-    }
-}
-
-fn foot_name(f: Foot) -> &'static str {
-    match f {
-        Foot::Left => "left",
-        Foot::Right => "right",
-    }
+    p.name()
 }
 
 impl ControllerStateMsg {
@@ -234,7 +219,7 @@ impl ControllerStateMsg {
             phase: phase_name(s.phase).to_string(),
             support: match s.support {
                 SupportPhase::DoubleSupport => "double",
-                SupportPhase::SingleSupport { support } => foot_name(support),
+                SupportPhase::SingleSupport { support } => support.name(),
             }
             .to_string(),
             steps: s.steps as u64,
@@ -372,21 +357,21 @@ pub struct SimMeasuredMsg {
 }
 
 impl SimMeasuredMsg {
-    /// The message of `sample`, at tick `tick` and simulated time `t_ns` (ns).
-    pub fn new(tick: u64, t_ns: u64, sample: &SimSample) -> SimMeasuredMsg {
-        let contact = |k: usize, foot| ContactMsg {
-            foot,
-            force: Vector3::from(&sample.force[k]),
-            cop: sample.cop[k].as_ref().map(Vector2::from),
+    /// The message of what was measured (`o`), at tick `tick` and simulated time `t_ns` (ns).
+    pub fn new(tick: u64, t_ns: u64, o: &Observation) -> SimMeasuredMsg {
+        let contact = |foot: Foot| ContactMsg {
+            foot: foot.into(),
+            force: Vector3::from(&o.force[foot]),
+            cop: o.cop_feet[foot].as_ref().map(Vector2::from),
         };
         SimMeasuredMsg {
             timestamp: Time::from_nanos(t_ns),
             tick,
-            q: sample.q.clone(),
-            base: Pose::from(&sample.base),
-            feet: [contact(0, FootName::Left), contact(1, FootName::Right)],
-            cop: sample.cop_combined.as_ref().map(Vector2::from),
-            fell: sample.fell,
+            q: o.q.clone(),
+            base: Pose::from(&o.base),
+            feet: Foot::ALL.map(contact),
+            cop: o.cop.as_ref().map(Vector2::from),
+            fell: o.fell(),
         }
     }
 }

@@ -5,56 +5,18 @@ use std::sync::Arc;
 
 use jerk_filter::{FilterSettings, MinJerkFilter};
 use nalgebra::{Translation3, UnitQuaternion, Vector2, Vector3};
-use stepper::{Phase, Stepper, StepperInput, StepperOutput};
+use stepper::{Phase, Stepper, StepperEvent, StepperInput, StepperOutput};
 use wbik::ik::PaperStack;
 use wbik::{Data, FrameId, Pose};
 use zmp_preview::{
-    ComState, ConvexPolygon, Feet, FootPose, Footstep, GaitSettings, PreviewGains, PreviewWalker,
+    ComState, Feet, FootPose, Footstep, GaitSettings, PreviewGains, PreviewSettings, PreviewWalker,
     SupportPhase, support_polygon,
 };
 
 use crate::command::Command;
 use crate::config::Config;
 use crate::error::ControllerError;
-
-/// What the controller reports after each tick. Poses and points are in the world frame.
-#[derive(Debug, Clone, PartialEq)]
-pub struct State {
-    /// Time since start (s).
-    pub time: f64,
-    /// Stepping phase after this tick.
-    pub phase: Phase,
-    /// Joint positions (rad), model order.
-    pub q: Vec<f64>,
-    /// Base (waist) pose.
-    pub base: Pose,
-    /// Head frame pose.
-    pub head: Pose,
-    /// Head target pose (what the IK is asked to reach).
-    pub head_target: Pose,
-    /// Centre of mass (m).
-    pub com: Vector3<f64>,
-    /// ZMP of the cart-table model, from the CoM motion: `p = c − (z_c/g) c̈` (m).
-    pub zmp: Vector2<f64>,
-    /// Current support: double or single on one foot.
-    pub support: SupportPhase,
-    /// Support polygon (convex hull of the supporting soles).
-    pub support_polygon: ConvexPolygon,
-    /// Current sole poses.
-    pub feet: Feet,
-    /// Steps executed so far.
-    pub steps: usize,
-    /// The raw command of this tick (after refusal: zeros).
-    pub input: [f64; 6],
-    /// The filtered command.
-    pub filtered: [f64; 6],
-    /// Whether this tick's command was refused (non-finite or out of range).
-    pub refused: bool,
-    /// Commands refused so far.
-    pub refused_total: u64,
-    /// IK or stepper failures so far (each left the configuration unchanged).
-    pub failures: u64,
-}
+use crate::state::{Event, State};
 
 /// The composed controller. Deterministic: the same config and commands give bit-identical
 /// states; nothing inside reads a clock.
@@ -85,6 +47,8 @@ pub struct Controller {
     ids: Frames,
     last: StepperOutput,
     walk_com_height: f64,
+    /// Gravity of the preview model (m/s²), for the cart-table ZMP of the state.
+    gravity: f64,
     /// CoM target while standing: position and velocity of a critically damped second-order
     /// follower of the support centre, so the target never jumps (the IK tracks the CoM
     /// dead-beat, and a jump would show as a ZMP spike).
@@ -157,10 +121,10 @@ impl Controller {
         let stack = PaperStack::new(robot, &base, &q, config.ik.clone(), &config.stack)?;
         let c = &config.controller;
         let filter = MinJerkFilter::new(
-            FilterSettings::default().dt(c.dt).duration(c.filter_duration).axes(6),
+            FilterSettings::builder().dt(c.dt).duration(c.filter_duration).axes(6).build()?,
         )?;
         let stepper = Stepper::new(config.stepping.clone())?;
-        let gait = config.gait();
+        let gait = config.gait()?;
         config.stepping.check_gait(&gait)?;
         let (left, right) = robot.config.sole_ids(model)?;
         let ids = Frames {
@@ -199,6 +163,7 @@ impl Controller {
         let gait_len = (gait.sole_length, gait.sole_width);
         let state = State {
             time: 0.0,
+            tick: 0,
             phase: Phase::Steering,
             q: q.clone(),
             base,
@@ -221,6 +186,7 @@ impl Controller {
             refused: false,
             refused_total: 0,
             failures: 0,
+            events: Vec::new(),
         };
         let mut ctl = Controller {
             stack,
@@ -242,6 +208,7 @@ impl Controller {
             ids,
             last,
             walk_com_height: com.z,
+            gravity: PreviewSettings::default().gravity,
             com_target: (com.xy(), Vector2::zeros()),
             com_history: [com, com],
             planned: Vec::new(),
@@ -307,19 +274,25 @@ impl Controller {
     }
 
     /// One control tick. A command that is not finite or lies outside [−1, 1] is refused
-    /// (counted in the state) and treated as no input; the robot keeps standing.
+    /// (counted in the state, [`Event::CommandRefused`]) and treated as no input; a tick that
+    /// fails keeps the configuration ([`Event::Failed`]). The robot keeps standing.
     pub fn tick(&mut self, command: &Command) -> &State {
-        let (cmd, refused) = match command.validate() {
-            Ok(()) => (*command, false),
-            Err(_) => (Command::ZERO, true),
+        self.state.events.clear();
+        let (cmd, refusal) = match command.validate() {
+            Ok(()) => (*command, None),
+            Err(e) => (Command::ZERO, Some(e)),
         };
-        match self.step(&cmd) {
-            Ok(()) => {}
-            Err(_) => self.state.failures += 1,
+        if let Err(e) = self.step(&cmd) {
+            self.state.failures += 1;
+            self.state.events.push(Event::Failed(e));
         }
+        if let Some(e) = refusal {
+            self.state.events.push(Event::CommandRefused(e));
+        }
+        self.state.tick += 1;
         self.state.input = cmd.axes;
-        self.state.refused = refused;
-        self.state.refused_total += u64::from(refused);
+        self.state.refused = refusal.is_some();
+        self.state.refused_total += u64::from(refusal.is_some());
         &self.state
     }
 
@@ -371,6 +344,26 @@ impl Controller {
             walking_done,
             head_stopped: self.filter.is_stopped(),
         })?;
+        let mut planned_as = (stepper::PlanKind::Translation, 1.0);
+        for e in &out.events {
+            let event = match *e {
+                StepperEvent::Triggered(t) => Event::StepTriggered(t),
+                StepperEvent::HeadStopped { timed_out } => Event::HeadStopped { timed_out },
+                StepperEvent::Straightened => Event::Straightened,
+                StepperEvent::StepRejected { foot, scale, reason } => {
+                    Event::StepRejected { foot, scale, reason }
+                }
+                StepperEvent::NoSafeStep => Event::NoSafeStep,
+                StepperEvent::RecoveryImpossible { reason } => Event::RecoveryImpossible { reason },
+                StepperEvent::PlanCompleted { kind } => Event::PlanCompleted { kind },
+                // Reported as `StepPlanned` once the walker has taken the plan.
+                StepperEvent::PlanEmitted { kind, scale, .. } => {
+                    planned_as = (kind, scale);
+                    continue;
+                }
+            };
+            self.state.events.push(event);
+        }
         let entering = |p: Phase| out.phase == p && self.last.phase != p;
         if entering(Phase::Straightening) {
             for (k, &j) in self.chest_joints.iter().enumerate() {
@@ -379,6 +372,8 @@ impl Controller {
         }
         if let Some(plan) = &out.plan {
             self.start_walk(plan)?;
+            let (kind, scale) = planned_as;
+            self.state.events.push(Event::StepPlanned { kind, scale, footsteps: plan.clone() });
         }
         if out.phase == Phase::Steering && self.last.phase != Phase::Steering {
             // A plan finished: stand on the new feet, head target from where the head is.
@@ -467,7 +462,10 @@ impl Controller {
                 self.stack.set_waist_yaw(heading);
                 let done = self.planned.len() - walker.steps_planned() + step_index;
                 while self.executed.len() < done {
-                    self.executed.push(self.planned[self.executed.len()]);
+                    let footstep = self.planned[self.executed.len()];
+                    self.executed.push(footstep);
+                    let step = self.executed.len();
+                    self.state.events.push(Event::Touchdown { step, footstep });
                 }
             }
         }
@@ -489,13 +487,16 @@ impl Controller {
         let com = self.data.com();
         let acc = (com - self.com_history[0] * 2.0 + self.com_history[1]) / (dt * dt);
         // The ground is the plane z = 0.
-        let zmp = com.xy() - acc.xy() * (com.z / self.config.preview(com.z).gravity);
+        let zmp = com.xy() - acc.xy() * (com.z / self.gravity);
         self.com_history = [com, self.com_history[0]];
         let feet = Feet {
             left: foot_pose(self.data.frame_pose(self.ids.left)),
             right: foot_pose(self.data.frame_pose(self.ids.right)),
         };
         let st = &mut self.state;
+        if st.phase != out.phase {
+            st.events.insert(0, Event::PhaseChanged { from: st.phase, to: out.phase });
+        }
         st.time = time;
         st.phase = out.phase;
         st.q.copy_from_slice(&self.q);
@@ -522,7 +523,7 @@ impl Controller {
     fn start_walk(&mut self, plan: &[Footstep]) -> Result<(), ControllerError> {
         let com = self.data.com();
         self.walk_com_height = com.z;
-        let gains = Arc::new(PreviewGains::compute(&self.config.preview(com.z))?);
+        let gains = Arc::new(PreviewGains::compute(&self.config.preview(com.z)?)?);
         let feet = self.walker.as_ref().map_or(self.feet, |w| *w.planned_feet());
         let mut walker = PreviewWalker::new(gains, &self.gait, ComState::at_rest(com.xy()), feet)?;
         for step in plan {

@@ -56,7 +56,14 @@ impl Default for ControllerSettings {
 }
 
 impl ControllerSettings {
-    fn validate(&self) -> Result<(), ControllerError> {
+    /// A builder starting from the defaults.
+    pub fn builder() -> ControllerSettingsBuilder {
+        ControllerSettingsBuilder { settings: ControllerSettings::default() }
+    }
+
+    /// Checks every field: all positive and finite; head speeds a head can have (at most
+    /// 2 m/s and 5 rad/s).
+    pub fn validate(&self) -> Result<(), ControllerError> {
         let positive = [
             ("dt", self.dt),
             ("max_linear_speed", self.max_linear_speed),
@@ -81,6 +88,59 @@ impl ControllerSettings {
             ));
         }
         Ok(())
+    }
+}
+
+/// Builds [`ControllerSettings`]; [`ControllerSettingsBuilder::build`] validates.
+#[derive(Debug, Clone)]
+pub struct ControllerSettingsBuilder {
+    settings: ControllerSettings,
+}
+
+impl ControllerSettingsBuilder {
+    /// Sets [`ControllerSettings::dt`] (s).
+    pub fn dt(mut self, dt: f64) -> Self {
+        self.settings.dt = dt;
+        self
+    }
+    /// Sets [`ControllerSettings::max_linear_speed`] (m/s).
+    pub fn max_linear_speed(mut self, v: f64) -> Self {
+        self.settings.max_linear_speed = v;
+        self
+    }
+    /// Sets [`ControllerSettings::max_angular_speed`] (rad/s).
+    pub fn max_angular_speed(mut self, w: f64) -> Self {
+        self.settings.max_angular_speed = w;
+        self
+    }
+    /// Sets [`ControllerSettings::filter_duration`] (s).
+    pub fn filter_duration(mut self, d: f64) -> Self {
+        self.settings.filter_duration = d;
+        self
+    }
+    /// Sets [`ControllerSettings::leash_linear`] (m) and [`ControllerSettings::leash_angular`]
+    /// (rad).
+    pub fn leash(mut self, linear: f64, angular: f64) -> Self {
+        self.settings.leash_linear = linear;
+        self.settings.leash_angular = angular;
+        self
+    }
+    /// Sets [`ControllerSettings::single_support`] and [`ControllerSettings::double_support`]
+    /// (s).
+    pub fn support_durations(mut self, single: f64, double: f64) -> Self {
+        self.settings.single_support = single;
+        self.settings.double_support = double;
+        self
+    }
+    /// Sets [`ControllerSettings::step_height`] (m).
+    pub fn step_height(mut self, h: f64) -> Self {
+        self.settings.step_height = h;
+        self
+    }
+    /// The settings, validated.
+    pub fn build(self) -> Result<ControllerSettings, ControllerError> {
+        self.settings.validate()?;
+        Ok(self.settings)
     }
 }
 
@@ -138,18 +198,19 @@ impl Config {
     }
 
     /// The walking-pattern settings implied by the robot and controller.
-    pub fn gait(&self) -> GaitSettings {
+    pub fn gait(&self) -> Result<GaitSettings, ControllerError> {
         let f = self.robot.config.feet;
-        GaitSettings::default()
+        Ok(GaitSettings::builder()
             .single_support(self.controller.single_support)
             .double_support(self.controller.double_support)
             .step_height(self.controller.step_height)
             .sole_length(f.length)
             .sole_width(f.width)
+            .build()?)
     }
 
     /// Preview-control settings for a CoM height (m).
-    pub fn preview(&self, com_height: f64) -> PreviewSettings {
-        PreviewSettings::default().dt(self.controller.dt).com_height(com_height)
+    pub fn preview(&self, com_height: f64) -> Result<PreviewSettings, ControllerError> {
+        Ok(PreviewSettings::builder().dt(self.controller.dt).com_height(com_height).build()?)
     }
 }

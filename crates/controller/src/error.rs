@@ -1,5 +1,7 @@
 //! The controller's error type: every crate's errors, plus its own.
 
+use crate::command::CommandError;
+
 /// Errors of building or running a [`crate::Controller`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ControllerError {
@@ -23,8 +25,11 @@ pub enum ControllerError {
     Config(String),
     /// A command that is not a valid 6D mouse reading.
     #[error("command refused: {0}")]
-    Command(String),
+    Command(#[from] CommandError),
     /// A scenario or script problem.
     #[error("scenario: {0}")]
     Scenario(String),
+    /// Settings of the loop (stabilizer, observers) out of range.
+    #[error("settings: {0}")]
+    Settings(String),
 }

@@ -1,235 +1,21 @@
-//! Run logs: one MCAP file per run, readable by Foxglove (or Lichtblick) and the official
-//! `mcap` Python package, and complete enough to replay the run ([`crate::replay`]).
-//!
-//! The file is chunked and zstd-compressed, with a summary section and message indexes. All
-//! channels are JSON with a JSON Schema; where Foxglove publishes a schema, its name and fields
-//! are used, so the viewer draws the channel without plugins:
-//!
-//! | topic | schema | rate |
-//! |---|---|---|
-//! | `/input/raw` | `headsteer.Input` | every tick |
-//! | `/input/filtered` | `headsteer.Input` | every tick |
-//! | `/controller/state` | `headsteer.ControllerState` | every tick, and tick 0 |
-//! | `/controller/footsteps` | `headsteer.Footsteps` | tick 0 and on change |
-//! | `/tf` | `foxglove.FrameTransforms` | every `visual_period` ticks |
-//! | `/scene` | `foxglove.SceneUpdate` | every `visual_period` ticks |
-//! | `/scene/footprints` | `foxglove.SceneUpdate` | tick 0 and on change |
-//! | `/robot_description` | `std_msgs/String` | once (the URDF) |
-//! | `/log` | `foxglove.Log` | on events |
-//! | `/sim/measured` | `headsteer.SimMeasured` | every tick with a [`SimSample`] |
-//!
-//! Log and publish times are the simulated time in nanoseconds, nothing reads a clock and
-//! compression is single-threaded, so the same run gives a byte-identical file. A metadata
-//! record [`META_NAME`] stores what a replay needs: the robot's TOML and URDF texts, the
-//! scenario, the world and (in the Rapier world) the scene.
-
-mod msg;
-mod read;
-pub mod schema;
+//! [`Logger`]: writes a run into an MCAP file, tick by tick.
 
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::Path;
 
+use controller::{Config, ControllerError, Event, Observation, Observer, ObserverError, Tick};
 use serde::Serialize;
-use stepper::Phase;
 use wbik::{Data, Model};
 use zmp_preview::FootPose;
 
-use crate::command::Command;
-use crate::controller::Controller;
-use crate::error::ControllerError;
-
-pub use msg::{
-    ContactMsg, ControllerStateMsg, FeetMsg, FootMsg, FootName, FootstepMsg, FootstepsMsg,
-    InputMsg, Level, LogMsg, Pose, Quaternion, SimMeasuredMsg, StringMsg, Time, Vector2, Vector3,
-    nanos, phase_name,
+use crate::msg::{
+    Color, ControllerStateMsg, Duration, Entity, FootstepMsg, FootstepsMsg, FrameTransform,
+    FrameTransforms, FxPose, InputMsg, Level, Line, LogMsg, Q4, SceneUpdate, SimMeasuredMsg,
+    Sphere, StringMsg, Time, V3, nanos, phase_name,
 };
-pub use read::{LogFile, RunMeta};
-
-use msg::{
-    Color, Duration, Entity, FrameTransform, FrameTransforms, FxPose, Line, Q4, SceneUpdate,
-    Sphere, V3,
-};
-
-/// Topic names.
-pub mod topics {
-    /// The command as given.
-    pub const INPUT_RAW: &str = "/input/raw";
-    /// The command after the minimum-jerk filter.
-    pub const INPUT_FILTERED: &str = "/input/filtered";
-    /// The controller's state.
-    pub const CONTROLLER_STATE: &str = "/controller/state";
-    /// Planned and executed footsteps.
-    pub const CONTROLLER_FOOTSTEPS: &str = "/controller/footsteps";
-    /// Every link's pose.
-    pub const TF: &str = "/tf";
-    /// Support polygon, safe circle, CoM, ZMP, head projection (and CoP).
-    pub const SCENE: &str = "/scene";
-    /// Planned and executed footprints.
-    pub const SCENE_FOOTPRINTS: &str = "/scene/footprints";
-    /// The URDF.
-    pub const ROBOT_DESCRIPTION: &str = "/robot_description";
-    /// Phase changes, steps, refused commands, failures.
-    pub const LOG: &str = "/log";
-    /// What the simulated world measured.
-    pub const SIM_MEASURED: &str = "/sim/measured";
-}
-
-/// Name of the metadata record that describes the run.
-pub const META_NAME: &str = "headsteer.run";
-/// Format of the logs this version writes (metadata key `format`).
-pub const FORMAT: &str = "headsteer-log-1";
-/// The frame every pose is given in.
-pub const WORLD_FRAME: &str = "world";
-
-/// Errors of writing or reading a log. Every message is one line.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum LogError {
-    /// A file could not be created, read or written.
-    #[error("{path}: {reason}")]
-    Io {
-        /// The file.
-        path: String,
-        /// What went wrong.
-        reason: String,
-    },
-    /// The bytes do not start like an MCAP file.
-    #[error("not an MCAP file (no MCAP magic at the start)")]
-    NotMcap,
-    /// The file ends early.
-    #[error("truncated MCAP file ({0})")]
-    Truncated(String),
-    /// The MCAP structure is broken.
-    #[error("damaged MCAP file: {0}")]
-    Damaged(String),
-    /// A required channel is missing.
-    #[error("no channel {0} in the log")]
-    MissingChannel(String),
-    /// A channel has another schema or encoding than this version writes.
-    #[error("channel {topic} has {found}, expected {expected}")]
-    Schema {
-        /// The topic.
-        topic: String,
-        /// What this version writes.
-        expected: String,
-        /// What the file has.
-        found: String,
-    },
-    /// A message does not parse as its schema.
-    #[error("message {index} on {topic} does not match its schema: {reason}")]
-    Message {
-        /// The topic.
-        topic: String,
-        /// Index of the message on its topic (0-based).
-        index: usize,
-        /// The parse error.
-        reason: String,
-    },
-    /// The run metadata is missing or incomplete, or the messages are out of order.
-    #[error("log: {0}")]
-    Format(String),
-    /// Writing failed.
-    #[error("writing the log: {0}")]
-    Write(String),
-    /// The stored config does not build a controller, or the run failed.
-    #[error(transparent)]
-    Controller(#[from] ControllerError),
-}
-
-impl From<mcap::McapError> for LogError {
-    fn from(e: mcap::McapError) -> Self {
-        LogError::Write(e.to_string())
-    }
-}
-
-impl From<std::io::Error> for LogError {
-    fn from(e: std::io::Error) -> Self {
-        LogError::Write(e.to_string())
-    }
-}
-
-/// What a run is, for the metadata record.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunInfo {
-    /// Scenario name.
-    pub scenario: String,
-    /// Scenario description.
-    pub description: String,
-    /// `kinematic` or `rapier`.
-    pub world: String,
-    /// The Rapier world's scene, by a name [`crate::scene_by_name`] knows (metadata key
-    /// `scene`); `None`: not recorded (the kinematic world, or logs of older versions), and a
-    /// replay takes the scenario's scene ([`crate::sim::scenario_scene`]).
-    pub scene: Option<String>,
-}
-
-impl RunInfo {
-    /// A run of `scenario` (name, description) in `world`, without a scene.
-    pub fn new(scenario: &str, description: &str, world: &str) -> RunInfo {
-        RunInfo {
-            scenario: scenario.to_string(),
-            description: description.to_string(),
-            world: world.to_string(),
-            scene: None,
-        }
-    }
-
-    /// In the scene called `name` (see the field `scene`).
-    pub fn scene(mut self, name: &str) -> RunInfo {
-        self.scene = Some(name.to_string());
-        self
-    }
-}
-
-/// Logger settings.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LogSettings {
-    /// `/tf` and `/scene` are written every this many ticks (and at tick 0); default 4
-    /// (50 Hz at the paper's 5 ms). The controller's own channels are written every tick.
-    pub visual_period: u64,
-    /// zstd level; default 1 (measured: as small as level 3 on these logs, and faster).
-    pub zstd_level: u32,
-}
-
-impl Default for LogSettings {
-    fn default() -> Self {
-        LogSettings { visual_period: 4, zstd_level: 1 }
-    }
-}
-
-impl LogSettings {
-    /// Sets [`LogSettings::visual_period`] (at least 1).
-    pub fn visual_period(mut self, ticks: u64) -> Self {
-        self.visual_period = ticks.max(1);
-        self
-    }
-
-    /// Sets [`LogSettings::zstd_level`] (1 to 19).
-    pub fn zstd_level(mut self, level: u32) -> Self {
-        self.zstd_level = level.clamp(1, 19);
-        self
-    }
-}
-
-/// What the simulated world measured in one tick, logged on `/sim/measured` (and the CoPs on
-/// `/scene`). World frame, SI units, joint order of the model.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SimSample {
-    /// Measured joint positions (rad).
-    pub q: Vec<f64>,
-    /// Measured base pose.
-    pub base: wbik::Pose,
-    /// Total contact force on the left and right sole (N).
-    pub force: [nalgebra::Vector3<f64>; 2],
-    /// Centre of pressure under the left and right sole (m); `None` without contact.
-    pub cop: [Option<nalgebra::Vector2<f64>>; 2],
-    /// Combined centre of pressure (m); `None` without contact.
-    pub cop_combined: Option<nalgebra::Vector2<f64>>,
-    /// Whether the robot has fallen.
-    pub fell: bool,
-}
+use crate::{FORMAT, LogError, LogSettings, META_NAME, RunInfo, WORLD_FRAME, schema, topics};
 
 struct Channels {
     raw: u16,
@@ -278,17 +64,9 @@ impl<W: Write + Seek> Sink<W> {
     }
 }
 
-/// What changed since the last tick, for `/log` and the on-change channels.
-#[derive(Debug, Clone, Copy)]
-struct Seen {
-    phase: Phase,
-    planned: usize,
-    executed: usize,
-    failures: u64,
-}
-
-/// Records a run into an MCAP file: create it with the controller before the first tick,
-/// call [`Logger::log_tick`] after every tick, and [`Logger::finish`] at the end.
+/// Records a run into an MCAP file: create it from the start of the run (tick 0), hand it
+/// every tick ([`Logger::log_tick`], or as an [`Observer`]), and [`Logger::finish`] at the
+/// end.
 pub struct Logger<W: Write + Seek> {
     sink: Sink<W>,
     ch: Channels,
@@ -298,16 +76,16 @@ pub struct Logger<W: Write + Seek> {
     safe_radius: f64,
     settings: LogSettings,
     tick: u64,
-    seen: Seen,
     tf: Vec<(V3, Q4)>,
     points: Vec<V3>,
 }
 
 impl Logger<BufWriter<File>> {
-    /// Creates `path` and records the initial state of `controller` (tick 0).
+    /// Creates `path` and records the `start` of a run of the robot of `config` (tick 0).
     pub fn create(
         path: impl AsRef<Path>,
-        controller: &Controller,
+        config: &Config,
+        start: &Tick<'_>,
         run: &RunInfo,
         settings: LogSettings,
     ) -> Result<Self, LogError> {
@@ -320,18 +98,20 @@ impl Logger<BufWriter<File>> {
             std::fs::create_dir_all(dir).map_err(io)?;
         }
         let file = File::create(path).map_err(io)?;
-        Logger::new(BufWriter::new(file), controller, run, settings)
+        Logger::new(BufWriter::new(file), config, start, run, settings)
     }
 }
 
 impl<W: Write + Seek> Logger<W> {
-    /// Starts a log on `w` and records the initial state of `controller` (tick 0).
+    /// Starts a log on `w` and records the `start` of a run of the robot of `config` (tick 0).
     pub fn new(
         w: W,
-        controller: &Controller,
+        config: &Config,
+        start: &Tick<'_>,
         run: &RunInfo,
         settings: LogSettings,
     ) -> Result<Self, LogError> {
+        settings.validate()?;
         let options = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             .compression_level(settings.zstd_level)
@@ -341,7 +121,6 @@ impl<W: Write + Seek> Logger<W> {
             .library(format!("headsteer {}", env!("CARGO_PKG_VERSION")));
         let writer = options.create(w)?;
         let mut sink = Sink { writer, buf: Vec::with_capacity(16 * 1024), sequence: 0 };
-        let config = controller.config();
         let model = config.robot.model.clone();
         let joint_names: Vec<&str> = model.joint_names().collect();
         let joints_json =
@@ -423,7 +202,7 @@ impl<W: Write + Seek> Logger<W> {
         sink.put(robot, 0, &StringMsg { data: config.robot.urdf.clone() })?;
 
         let feet = config.robot.config.feet;
-        let state = controller.state();
+        let state = start.state;
         let mut logger = Logger {
             sink,
             ch,
@@ -433,12 +212,6 @@ impl<W: Write + Seek> Logger<W> {
             safe_radius: config.stepping.safe_radius,
             settings,
             tick: 0,
-            seen: Seen {
-                phase: state.phase,
-                planned: controller.planned_footsteps().len(),
-                executed: controller.executed_footsteps().len(),
-                failures: state.failures,
-            },
             tf: Vec::new(),
             points: Vec::new(),
         };
@@ -454,89 +227,77 @@ impl<W: Write + Seek> Logger<W> {
             ),
         )?;
         logger.sink.put(logger.ch.state, 0, &ControllerStateMsg::new(0, state))?;
-        logger.footsteps(controller, 0)?;
-        logger.visuals(controller, None, 0)?;
+        logger.footsteps(start, 0)?;
+        logger.visuals(start, None, 0)?;
         Ok(logger)
     }
 
-    /// Records one tick: `command` is what was given to [`Controller::tick`] (before any
-    /// refusal), `controller` the controller after the tick, `sim` what the world measured.
-    pub fn log_tick(
-        &mut self,
-        command: &Command,
-        controller: &Controller,
-        sim: Option<&SimSample>,
-    ) -> Result<(), LogError> {
+    /// Records one tick (the command as given, before any refusal; the state; what the
+    /// plant measured).
+    pub fn log_tick(&mut self, tick: &Tick<'_>) -> Result<(), LogError> {
         self.tick += 1;
-        let tick = self.tick;
-        let s = controller.state();
+        let index = self.tick;
+        let s = tick.state;
+        let command = tick.command;
         let t = nanos(s.time);
         let ch = &self.ch;
-        self.sink.put(ch.raw, t, &InputMsg::new(tick, s.time, &command.axes, command.buttons))?;
-        self.sink.put(ch.filtered, t, &InputMsg::new(tick, s.time, &s.filtered, 0))?;
-        self.sink.put(ch.state, t, &ControllerStateMsg::new(tick, s))?;
+        self.sink.put(ch.raw, t, &InputMsg::new(index, s.time, &command.axes, command.buttons))?;
+        self.sink.put(ch.filtered, t, &InputMsg::new(index, s.time, &s.filtered, 0))?;
+        self.sink.put(ch.state, t, &ControllerStateMsg::new(index, s))?;
 
-        // Events.
-        if s.phase != self.seen.phase {
-            let text = format!(
-                "phase {} -> {} (step {})",
-                phase_name(self.seen.phase),
-                phase_name(s.phase),
-                s.steps
-            );
-            self.event(t, Level::Info, text)?;
-        }
-        let planned = controller.planned_footsteps();
-        if planned.len() > self.seen.planned {
-            let n = planned.len() - self.seen.planned;
-            self.event(t, Level::Info, format!("planned {n} step(s), {} in all", planned.len()))?;
-        }
-        for (i, f) in controller.executed_footsteps().iter().enumerate().skip(self.seen.executed) {
-            let foot = match FootName::from(f.foot) {
-                FootName::Left => "left",
-                FootName::Right => "right",
+        let mut footsteps_changed = false;
+        for e in &s.events {
+            footsteps_changed |= match e {
+                Event::StepPlanned { footsteps, .. } => !footsteps.is_empty(),
+                Event::Touchdown { .. } => true,
+                _ => false,
             };
-            let text = format!(
-                "step {}: {foot} foot down at ({:.3}, {:.3}) m, yaw {:.1} deg",
-                i + 1,
-                f.position.x,
-                f.position.y,
-                f.yaw.to_degrees()
-            );
-            self.event(t, Level::Info, text)?;
-        }
-        if s.refused {
-            let why = match command.validate() {
-                Err(e) => e.to_string(),
-                Ok(()) => "command refused".to_string(),
+            let (level, text) = match e {
+                Event::PhaseChanged { from, to } => (
+                    Level::Info,
+                    format!(
+                        "phase {} -> {} (step {})",
+                        phase_name(*from),
+                        phase_name(*to),
+                        s.steps
+                    ),
+                ),
+                Event::StepPlanned { footsteps, .. } if !footsteps.is_empty() => (
+                    Level::Info,
+                    format!("planned {} step(s), {} in all", footsteps.len(), tick.planned.len()),
+                ),
+                Event::Touchdown { step, footstep: f } => (
+                    Level::Info,
+                    format!(
+                        "step {step}: {} foot down at ({:.3}, {:.3}) m, yaw {:.1} deg",
+                        f.foot.name(),
+                        f.position.x,
+                        f.position.y,
+                        f.yaw.to_degrees()
+                    ),
+                ),
+                Event::CommandRefused(why) => {
+                    (Level::Warning, ControllerError::Command(*why).to_string())
+                }
+                Event::Failed(_) => (
+                    Level::Error,
+                    format!(
+                        "tick {index} failed (IK or stepper); configuration kept ({} so far)",
+                        s.failures
+                    ),
+                ),
+                _ => continue,
             };
-            self.event(t, Level::Warning, why)?;
+            self.event(t, level, text)?;
         }
-        if s.failures > self.seen.failures {
-            let text = format!(
-                "tick {tick} failed (IK or stepper); configuration kept ({} so far)",
-                s.failures
-            );
-            self.event(t, Level::Error, text)?;
+        if footsteps_changed {
+            self.footsteps(tick, t)?;
         }
-
-        let changed = planned.len() != self.seen.planned
-            || controller.executed_footsteps().len() != self.seen.executed;
-        if changed {
-            self.footsteps(controller, t)?;
+        if let Some(o) = tick.observation {
+            self.sim(&SimMeasuredMsg::new(index, t, o), t)?;
         }
-        self.seen = Seen {
-            phase: s.phase,
-            planned: planned.len(),
-            executed: controller.executed_footsteps().len(),
-            failures: s.failures,
-        };
-
-        if let Some(sim) = sim {
-            self.sim(sim, tick, t)?;
-        }
-        if tick.is_multiple_of(self.settings.visual_period) {
-            self.visuals(controller, sim, t)?;
+        if index.is_multiple_of(self.settings.visual_period) {
+            self.visuals(tick, tick.observation, t)?;
         }
         Ok(())
     }
@@ -566,9 +327,8 @@ impl<W: Write + Seek> Logger<W> {
         self.sink.put(self.ch.log, t, &msg)
     }
 
-    fn footsteps(&mut self, controller: &Controller, t: u64) -> Result<(), LogError> {
-        let planned = controller.planned_footsteps();
-        let executed = controller.executed_footsteps().len();
+    fn footsteps(&mut self, tick: &Tick<'_>, t: u64) -> Result<(), LogError> {
+        let (planned, executed) = (tick.planned, tick.executed);
         let msg = FootstepsMsg {
             timestamp: Time::from_nanos(t),
             tick: self.tick,
@@ -608,7 +368,7 @@ impl<W: Write + Seek> Logger<W> {
         self.sink.put(self.ch.footprints, t, &SceneUpdate { deletions: [], entities: &entities })
     }
 
-    fn sim(&mut self, sim: &SimSample, tick: u64, t: u64) -> Result<(), LogError> {
+    fn sim(&mut self, msg: &SimMeasuredMsg, t: u64) -> Result<(), LogError> {
         let id = match self.ch.sim {
             Some(id) => id,
             None => {
@@ -622,17 +382,17 @@ impl<W: Write + Seek> Logger<W> {
                 id
             }
         };
-        self.sink.put(id, t, &SimMeasuredMsg::new(tick, t, sim))
+        self.sink.put(id, t, msg)
     }
 
     /// `/tf` and `/scene`.
     fn visuals(
         &mut self,
-        controller: &Controller,
-        sim: Option<&SimSample>,
+        tick: &Tick<'_>,
+        sim: Option<&Observation>,
         t: u64,
     ) -> Result<(), LogError> {
-        let s = controller.state();
+        let s = tick.state;
         let ts = Time::from_nanos(t);
         self.model
             .forward_kinematics(&mut self.data, &s.base, &s.q)
@@ -685,10 +445,10 @@ impl<W: Write + Seek> Logger<W> {
         let head_ground = [dot(head.x, head.y, CYAN)];
         let mut cops = Vec::new();
         if let Some(sim) = sim {
-            for p in sim.cop.iter().flatten() {
+            for p in sim.cop_feet.iter().flatten() {
                 cops.push(dot(p.x, p.y, YELLOW));
             }
-            if let Some(p) = sim.cop_combined {
+            if let Some(p) = sim.cop {
                 cops.push(dot(p.x, p.y, BLACK));
             }
         }
@@ -756,5 +516,11 @@ fn entity<'a>(ts: Time, id: &'a str, spheres: &'a [Sphere], lines: &'a [Line<'a>
         triangles: [],
         texts: [],
         models: [],
+    }
+}
+
+impl<W: Write + Seek> Observer for Logger<W> {
+    fn observe(&mut self, tick: &Tick<'_>) -> Result<(), ObserverError> {
+        self.log_tick(tick).map_err(ObserverError::new)
     }
 }

@@ -27,7 +27,9 @@ use nalgebra::{Matrix6, Matrix6xX, Rotation3, Vector2, Vector3, Vector6};
 use wbik::{Data, FrameId, Model};
 use zmp_preview::{Foot, FootPose, SupportPhase};
 
-use crate::controller::State;
+use crate::controller::Controller;
+use crate::error::ControllerError;
+use crate::state::State;
 
 /// Gains and limits of the [`Stabilizer`]; defaults tuned on the built-in robot in the
 /// Rapier world (see `docs/rapier.md`).
@@ -70,12 +72,19 @@ impl Default for StabilizerSettings {
 }
 
 impl StabilizerSettings {
+    /// A builder starting from the defaults.
+    pub fn builder() -> StabilizerSettingsBuilder {
+        StabilizerSettingsBuilder { settings: StabilizerSettings::default() }
+    }
+
     /// No feedback: the controller's joints go to the robot as they are.
     pub fn open_loop() -> StabilizerSettings {
         StabilizerSettings { enabled: false, ..StabilizerSettings::default() }
     }
 
-    pub(crate) fn validate(&self) -> Result<(), String> {
+    /// Checks every field: damping and time constants positive, limits, gain and minimum
+    /// force finite and non-negative.
+    pub fn validate(&self) -> Result<(), ControllerError> {
         let positive = [
             ("ankle_damping", self.ankle_damping),
             ("ankle_time_constant", self.ankle_time_constant),
@@ -83,7 +92,9 @@ impl StabilizerSettings {
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("stabilizer {name} = {v} must be positive"));
+                return Err(ControllerError::Settings(format!(
+                    "stabilizer {name} = {v} must be positive"
+                )));
             }
         }
         let non_negative = [
@@ -94,10 +105,52 @@ impl StabilizerSettings {
         ];
         for (name, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("stabilizer {name} = {v} must be finite and >= 0"));
+                return Err(ControllerError::Settings(format!(
+                    "stabilizer {name} = {v} must be finite and >= 0"
+                )));
             }
         }
         Ok(())
+    }
+}
+
+/// Builds [`StabilizerSettings`]; [`StabilizerSettingsBuilder::build`] validates.
+#[derive(Debug, Clone)]
+pub struct StabilizerSettingsBuilder {
+    settings: StabilizerSettings,
+}
+
+impl StabilizerSettingsBuilder {
+    /// Sets [`StabilizerSettings::enabled`].
+    pub fn enabled(mut self, on: bool) -> Self {
+        self.settings.enabled = on;
+        self
+    }
+    /// Sets the ankle damping law: [`StabilizerSettings::ankle_damping`] (N·m·s/rad), its
+    /// return time constant (s) and its limit (rad).
+    pub fn ankle(mut self, damping: f64, time_constant: f64, limit: f64) -> Self {
+        self.settings.ankle_damping = damping;
+        self.settings.ankle_time_constant = time_constant;
+        self.settings.ankle_limit = limit;
+        self
+    }
+    /// Sets the foot force difference law: [`StabilizerSettings::force_gain`] (m/(N·s)), its
+    /// return time constant (s) and its limit (m).
+    pub fn force_difference(mut self, gain: f64, time_constant: f64, limit: f64) -> Self {
+        self.settings.force_gain = gain;
+        self.settings.force_time_constant = time_constant;
+        self.settings.height_limit = limit;
+        self
+    }
+    /// Sets [`StabilizerSettings::min_force`] (N).
+    pub fn min_force(mut self, force: f64) -> Self {
+        self.settings.min_force = force;
+        self
+    }
+    /// The settings, validated.
+    pub fn build(self) -> Result<StabilizerSettings, ControllerError> {
+        self.settings.validate()?;
+        Ok(self.settings)
     }
 }
 
@@ -112,9 +165,9 @@ pub(crate) struct FootReading {
     pub sole: FootPose,
 }
 
-/// The state of the feedback: the sole offsets it currently applies.
+/// The feedback and its state: the sole offsets it currently applies.
 #[derive(Debug, Clone)]
-pub(crate) struct Stabilizer {
+pub struct Stabilizer {
     settings: StabilizerSettings,
     dt: f64,
     soles: [FrameId; 2],
@@ -132,7 +185,29 @@ pub(crate) struct Stabilizer {
 }
 
 impl Stabilizer {
-    pub(crate) fn new(
+    /// The feedback for `controller`'s robot (its soles, head and control period).
+    pub fn new(
+        controller: &Controller,
+        settings: StabilizerSettings,
+    ) -> Result<Stabilizer, ControllerError> {
+        settings.validate()?;
+        let config = controller.config();
+        let robot = &config.robot;
+        let model = &robot.model;
+        let (left, right) = robot.config.sole_ids(model)?;
+        let head = model.frame_id(&robot.config.frames.head)?;
+        let feet = robot.config.feet;
+        Ok(Stabilizer::for_model(
+            model,
+            settings,
+            [left, right],
+            head,
+            (feet.length, feet.width),
+            config.controller.dt,
+        ))
+    }
+
+    fn for_model(
         model: &Model,
         settings: StabilizerSettings,
         soles: [FrameId; 2],
@@ -163,12 +238,12 @@ impl Stabilizer {
     }
 
     /// The joint offsets of the last tick (model order, rad).
-    pub(crate) fn offsets(&self) -> &[f64] {
+    pub fn offsets(&self) -> &[f64] {
         &self.dq
     }
 
     /// Sole roll/pitch offsets (rad) and the height difference (m) currently applied.
-    pub(crate) fn sole_offsets(&self) -> ([Vector2<f64>; 2], f64) {
+    pub fn sole_offsets(&self) -> ([Vector2<f64>; 2], f64) {
         (self.tilt, self.height)
     }
 

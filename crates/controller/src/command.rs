@@ -1,7 +1,5 @@
 //! The 6D mouse command.
 
-use crate::error::ControllerError;
-
 /// Names of the six axes, in order.
 pub const AXES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
 
@@ -18,6 +16,27 @@ pub struct Command {
     pub buttons: u32,
 }
 
+/// Why a command is not a valid 6D mouse reading.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum CommandError {
+    /// An axis is NaN or infinite.
+    #[error("axis {axis} is {value}")]
+    NonFinite {
+        /// The axis name ([`AXES`]).
+        axis: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// An axis lies outside [−1, 1].
+    #[error("axis {axis} = {value} is outside [-1, 1]")]
+    OutOfRange {
+        /// The axis name ([`AXES`]).
+        axis: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
 impl Command {
     /// A command from its six axes.
     pub const fn new(axes: [f64; 6]) -> Command {
@@ -28,15 +47,13 @@ impl Command {
     pub const ZERO: Command = Command { axes: [0.0; 6], buttons: 0 };
 
     /// Checks that every axis is finite and within [−1, 1] (a 1e-9 tolerance for rounding).
-    pub fn validate(&self) -> Result<(), ControllerError> {
-        for (name, v) in AXES.iter().zip(self.axes) {
-            if !v.is_finite() {
-                return Err(ControllerError::Command(format!("axis {name} is {v}")));
+    pub fn validate(&self) -> Result<(), CommandError> {
+        for (axis, value) in AXES.iter().copied().zip(self.axes) {
+            if !value.is_finite() {
+                return Err(CommandError::NonFinite { axis, value });
             }
-            if v.abs() > 1.0 + 1e-9 {
-                return Err(ControllerError::Command(format!(
-                    "axis {name} = {v} is outside [-1, 1]"
-                )));
+            if value.abs() > 1.0 + 1e-9 {
+                return Err(CommandError::OutOfRange { axis, value });
             }
         }
         Ok(())

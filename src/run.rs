@@ -1,0 +1,120 @@
+//! A scenario run from the command line: the one loop in the chosen world, with the pass
+//! marks, an optional MCAP log and a progress callback.
+
+use std::path::Path;
+
+use controller::{
+    Config, Controller, FnObserver, Kinematic, Observer, Plant, RunError, Runner, Scenario,
+    Summary, Tick,
+};
+use runlog::{LogError, LogSettings, Logger, RunInfo};
+use simulation::{Simulation, SimulationError, scenario_scene_name};
+
+/// The world a run drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum World {
+    /// The robot follows the controller's configuration exactly.
+    Kinematic,
+    /// A Rapier multibody driven by joint names, with the stabilizer (crates/sim_rapier).
+    Rapier,
+}
+
+impl World {
+    /// `kinematic` or `rapier` (the name in logs and reports).
+    pub fn name(self) -> &'static str {
+        match self {
+            World::Kinematic => controller::KINEMATIC,
+            World::Rapier => simulation::WORLD,
+        }
+    }
+}
+
+/// Why a scenario run failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunFailure {
+    /// The controller, the world or their settings.
+    #[error(transparent)]
+    Simulation(#[from] SimulationError),
+    /// Writing the log.
+    #[error(transparent)]
+    Log(#[from] LogError),
+}
+
+impl From<controller::ControllerError> for RunFailure {
+    fn from(e: controller::ControllerError) -> Self {
+        RunFailure::Simulation(e.into())
+    }
+}
+
+/// Runs `scenario` with the robot of `config` in `world` (the Rapier world in the scenario's
+/// scene), judged by its pass marks; records it into the MCAP file `log` if given (complete
+/// when this returns `Ok`); calls `progress` with the fraction done.
+pub fn run_scenario(
+    config: Config,
+    scenario: &Scenario,
+    world: World,
+    log: Option<&Path>,
+    progress: impl FnMut(f64),
+) -> Result<Summary, RunFailure> {
+    match world {
+        World::Kinematic => {
+            let mut runner = Runner::new(Controller::new(config)?, Kinematic);
+            run_on(&mut runner, scenario, log, None, progress)
+        }
+        World::Rapier => {
+            let mut sim = Simulation::for_scenario(config, &scenario.name)?;
+            let scene = scenario_scene_name(&scenario.name);
+            run_on(sim.runner_mut(), scenario, log, Some(scene), progress)
+        }
+    }
+}
+
+fn run_on<P: Plant>(
+    runner: &mut Runner<P>,
+    scenario: &Scenario,
+    log: Option<&Path>,
+    scene: Option<&str>,
+    mut progress: impl FnMut(f64),
+) -> Result<Summary, RunFailure>
+where
+    RunFailure: From<P::Error>,
+{
+    let config = runner.controller().config().clone();
+    let n = scenario.commands(config.controller.dt).len().max(1);
+    let start = runner.view();
+    let mut logger = match log {
+        Some(path) => {
+            let mut run = RunInfo::new(&scenario.name, &scenario.description, start.world);
+            if let Some(s) = scene {
+                run = run.scene(s);
+            }
+            Some(Logger::create(path, &config, &start, &run, LogSettings::default())?)
+        }
+        None => None,
+    };
+    let mut bar = FnObserver(|t: &Tick<'_>| {
+        if (t.state.tick - 1).is_multiple_of(200) {
+            progress((t.state.tick - 1) as f64 / n as f64);
+        }
+    });
+    let mut observers: Vec<&mut dyn Observer> = vec![&mut bar];
+    if let Some(l) = logger.as_mut() {
+        observers.push(l);
+    }
+    let summary = match runner.run_scenario(scenario, &mut observers) {
+        Ok(s) => s,
+        Err(RunError::Plant(e)) => return Err(e.into()),
+        Err(RunError::Observer(e)) => {
+            return Err(match e.downcast_ref::<LogError>() {
+                Some(l) => l.clone().into(),
+                None => LogError::Write(e.to_string()).into(),
+            });
+        }
+    };
+    drop(observers);
+    if let Some(l) = logger {
+        l.finish()?;
+    }
+    progress(1.0);
+    Ok(summary)
+}
