@@ -1,9 +1,11 @@
 //! Tasks as plain data: what to track, how hard (gain), how the rows of a task weigh against
 //! each other inside its level, and a target that may change every tick.
 
-use nalgebra::{Unit, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3xX, Matrix6xX, Unit, UnitQuaternion, Vector3};
 
-use crate::model::{FrameId, Pose};
+use super::IkError;
+use crate::kinematics::Data;
+use crate::model::{FrameId, Model, Pose};
 
 /// Which components of the centre of mass a [`TaskKind::Com`] task controls.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,6 +76,128 @@ pub enum TaskKind {
     },
 }
 
+impl TaskKind {
+    /// Number of rows: 6 for a pose, 3 for a position or orientation, 2 for a gaze, 1 to 3 for
+    /// the CoM, one a joint for a posture.
+    pub fn rows(&self) -> usize {
+        match self {
+            TaskKind::FramePose { .. } => 6,
+            TaskKind::FramePosition { .. } | TaskKind::FrameOrientation { .. } => 3,
+            TaskKind::Gaze { .. } => 2,
+            TaskKind::Com { axes, .. } => axes.rows().len(),
+            TaskKind::Posture { target } => target.len(),
+        }
+    }
+
+    /// Checks the kind against `model`: the frame exists, a posture has one entry a joint.
+    pub(crate) fn check(&self, model: &Model) -> Result<(), IkError> {
+        let check_frame = |f: FrameId| {
+            if f.0 < model.frames().len() {
+                Ok(())
+            } else {
+                Err(IkError::Task(format!("frame #{} does not exist", f.0)))
+            }
+        };
+        match self {
+            TaskKind::FramePose { frame, .. }
+            | TaskKind::FramePosition { frame, .. }
+            | TaskKind::FrameOrientation { frame, .. }
+            | TaskKind::Gaze { frame, .. } => check_frame(*frame)?,
+            TaskKind::Posture { target } if target.len() != model.nq() => {
+                return Err(IkError::Task(format!(
+                    "posture target has {} entries, the model {}",
+                    target.len(),
+                    model.nq()
+                )));
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Evaluates the rows at `data` (the kinematics of the joint positions `q`): for each row
+    /// `r`, `put(r, coeff, error)`, where `coeff(c)` is the row's Jacobian entry for velocity
+    /// `c` (world axes) and `error` the target minus the current value (m, rad; a rotation
+    /// error is the axis-angle vector of target · current⁻¹). `jac6` and `jcom` are scratch.
+    pub(crate) fn emit_rows<F>(
+        &self,
+        model: &Model,
+        data: &Data,
+        q: &[f64],
+        jac6: &mut Matrix6xX<f64>,
+        jcom: &mut Matrix3xX<f64>,
+        put: &mut F,
+    ) -> Result<(), IkError>
+    where
+        F: FnMut(usize, &dyn Fn(usize) -> f64, f64),
+    {
+        match self {
+            TaskKind::FramePose { frame, target } => {
+                model.frame_jacobian(data, *frame, jac6)?;
+                let cur = data.frame_pose(*frame);
+                let lin = target.translation.vector - cur.translation.vector;
+                let ang = (target.rotation * cur.rotation.inverse()).scaled_axis();
+                for r in 0..6 {
+                    let e = if r < 3 { lin[r] } else { ang[r - 3] };
+                    put(r, &|c| jac6[(r, c)], e);
+                }
+            }
+            TaskKind::FramePosition { frame, target } => {
+                model.frame_jacobian(data, *frame, jac6)?;
+                let lin = target - data.frame_pose(*frame).translation.vector;
+                for r in 0..3 {
+                    put(r, &|c| jac6[(r, c)], lin[r]);
+                }
+            }
+            TaskKind::FrameOrientation { frame, target } => {
+                model.frame_jacobian(data, *frame, jac6)?;
+                let ang = (target * data.frame_pose(*frame).rotation.inverse()).scaled_axis();
+                for r in 0..3 {
+                    put(r, &|c| jac6[(3 + r, c)], ang[r]);
+                }
+            }
+            TaskKind::Gaze { frame, axis, direction } => {
+                model.frame_jacobian(data, *frame, jac6)?;
+                let aw = data.frame_pose(*frame).rotation * axis.into_inner();
+                let d = direction.into_inner();
+                let cross = aw.cross(&d);
+                let angle = cross.norm().atan2(aw.dot(&d));
+                // Two directions orthogonal to the axis: rotations that move it.
+                let helper = if aw.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+                let u1 = aw.cross(&helper).normalize();
+                let u2 = aw.cross(&u1);
+                let err = if cross.norm() > 1e-12 {
+                    cross.normalize() * angle
+                } else if angle > 1.0 {
+                    u1 * angle
+                } else {
+                    Vector3::zeros()
+                };
+                for (r, u) in [u1, u2].iter().enumerate() {
+                    put(
+                        r,
+                        &|c| u.x * jac6[(3, c)] + u.y * jac6[(4, c)] + u.z * jac6[(5, c)],
+                        u.dot(&err),
+                    );
+                }
+            }
+            TaskKind::Com { axes, target } => {
+                model.com_jacobian(data, jcom)?;
+                let e = target - data.com();
+                for (r, &ax) in axes.rows().iter().enumerate() {
+                    put(r, &|c| jcom[(ax, c)], e[ax]);
+                }
+            }
+            TaskKind::Posture { target } => {
+                for (j, (qt, qj)) in target.iter().zip(q).enumerate() {
+                    put(j, &|c| if c == 6 + j { 1.0 } else { 0.0 }, qt - qj);
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// A task: a kind with its target, a gain and per-row weights.
 ///
 /// Each tick the task asks for the velocity `gain · error + feedforward` in task space.
@@ -140,13 +264,25 @@ impl Task {
 
     /// Number of rows the task contributes.
     pub fn rows(&self) -> usize {
-        match &self.kind {
-            TaskKind::FramePose { .. } => 6,
-            TaskKind::FramePosition { .. } | TaskKind::FrameOrientation { .. } => 3,
-            TaskKind::Gaze { .. } => 2,
-            TaskKind::Com { axes, .. } => axes.rows().len(),
-            TaskKind::Posture { target } => target.len(),
+        self.kind.rows()
+    }
+
+    /// Checks the task against `model`: row sizes, signs, and the kind (see
+    /// [`TaskKind::check`]).
+    pub(crate) fn check(&self, model: &Model) -> Result<(), IkError> {
+        let task = self;
+        let rows = task.rows();
+        if task.weights.len() != rows || task.feedforward.len() != rows {
+            return Err(IkError::Task(format!(
+                "weights and feedforward must have {rows} entries, got {} and {}",
+                task.weights.len(),
+                task.feedforward.len()
+            )));
         }
+        if task.weights.iter().any(|w| *w < 0.0) || task.gain < 0.0 {
+            return Err(IkError::Task("weights and gain must be non-negative".into()));
+        }
+        task.kind.check(model)
     }
 
     /// Replaces the target pose of a pose task (other kinds: position or orientation part).
