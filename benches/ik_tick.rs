@@ -55,7 +55,7 @@ impl Bench {
                 * self.head0.rotation,
         );
         self.stack.set_head_target(target);
-        self.stack.ik.tick(&mut self.base, &mut self.q).expect("tick");
+        self.stack.tick(&mut self.base, &mut self.q).expect("tick");
         black_box(&self.q);
     }
 }
@@ -69,7 +69,7 @@ fn percentiles(name: &str, b: &mut Bench) {
         })
         .collect();
     times.sort_by(f64::total_cmp);
-    let bounded = b.stack.ik.reports().iter().filter(|r| r.constrained).count();
+    let bounded = b.stack.ik().reports().iter().filter(|r| r.constrained).count();
     println!(
         "{name}: median {:.1} µs, p99 {:.1} µs, max {:.1} µs over 5000 ticks (last tick: {bounded} bounded levels)",
         times[2500], times[4950], times[4999]

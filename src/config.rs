@@ -133,7 +133,7 @@ impl Config {
         })?;
         let controller = sections.controller.unwrap_or_default();
         controller.validate()?;
-        let ik = IkSettings::default().dt(controller.dt);
+        let ik = IkSettings::builder().dt(controller.dt).build()?;
         Ok(Config { robot, stepping, controller, ik, stack: StackSettings::default() })
     }
 

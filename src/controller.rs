@@ -281,8 +281,8 @@ impl Controller {
     /// Targets while standing: feet where they are, CoM over their midpoint, full head pose.
     fn stand_targets(&mut self) {
         let feet = self.feet;
-        self.stack.set_sole_target(true, sole_pose(&feet.left));
-        self.stack.set_sole_target(false, sole_pose(&feet.right));
+        self.stack.set_sole_target(zmp_preview::Foot::Left, sole_pose(&feet.left));
+        self.stack.set_sole_target(zmp_preview::Foot::Right, sole_pose(&feet.right));
         self.stack.set_swing(None);
         // ω = 4 rad/s: a 1 mm offset is absorbed in ~1 s with a peak acceleration of 16 mm/s².
         let (omega, dt) = (4.0, self.config.controller.dt);
@@ -299,11 +299,7 @@ impl Controller {
     }
 
     fn set_head_weights(&mut self, position: bool) {
-        let w = if position { 1.0 } else { 0.0 };
-        let t = self.stack.ik.task_mut(self.stack.head);
-        for r in 0..3 {
-            t.weights[r] = w;
-        }
+        self.stack.set_head_position_tracked(position);
     }
 
     /// One control tick. A command that is not finite or lies outside [−1, 1] is refused
@@ -335,7 +331,7 @@ impl Controller {
         let c = self.config.controller.clone();
         let dt = c.dt;
         let time = self.state.time + dt;
-        let model = self.stack.ik.model().clone();
+        let model = self.stack.model().clone();
         model.forward_kinematics(&mut self.data, &self.base, &self.q)?;
         let head = *self.data.frame_pose(self.ids.head);
         let waist = *self.data.frame_pose(self.ids.waist);
@@ -449,13 +445,11 @@ impl Controller {
                 let s = walker.tick();
                 support = s.phase;
                 let step_index = s.step_index;
-                self.stack.set_sole_target(true, sole_pose(&s.left_foot));
-                self.stack.set_sole_target(false, sole_pose(&s.right_foot));
+                self.stack.set_sole_target(zmp_preview::Foot::Left, sole_pose(&s.left_foot));
+                self.stack.set_sole_target(zmp_preview::Foot::Right, sole_pose(&s.right_foot));
                 // The supporting foot stays strictly on top; the swing foot joins the CoM level.
                 self.stack.set_swing(match s.phase {
-                    SupportPhase::SingleSupport { support } => {
-                        Some(support == zmp_preview::Foot::Right)
-                    }
+                    SupportPhase::SingleSupport { support } => Some(support.other()),
                     SupportPhase::DoubleSupport => None,
                 });
                 self.stack.set_com_xy(s.com.position.x, s.com.position.y);
@@ -479,10 +473,10 @@ impl Controller {
                 self.posture[j] = (1.0 - s) * self.chest_from[k] + s * self.half_sitting[j];
             }
         }
-        self.stack.set_posture(&self.posture);
+        self.stack.set_posture(&self.posture)?;
 
         // 5. Whole-body IK (on error the configuration stays as it was).
-        self.stack.ik.tick(&mut self.base, &mut self.q)?;
+        self.stack.tick(&mut self.base, &mut self.q)?;
 
         // 6. State.
         model.forward_kinematics(&mut self.data, &self.base, &self.q)?;

@@ -104,10 +104,14 @@ pub fn ik(e: wbik::ik::IkError) -> PyErr {
     use wbik::ik::IkError;
     match e {
         IkError::Model(m) => model(m),
-        IkError::Settings(_) => ConfigError::new_err(e.to_string()),
-        IkError::Task(_) | IkError::NonFinite(_) | IkError::Solver { .. } => {
-            SolverError::new_err(e.to_string())
-        }
+        IkError::Settings(_) | IkError::Damping(_) => ConfigError::new_err(e.to_string()),
+        IkError::Task(_)
+        | IkError::WrongKind { .. }
+        | IkError::Size { .. }
+        | IkError::UnknownLevel { .. }
+        | IkError::UnknownTask { .. }
+        | IkError::NonFinite(_)
+        | IkError::Solver { .. } => SolverError::new_err(e.to_string()),
     }
 }
 

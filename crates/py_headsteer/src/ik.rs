@@ -4,8 +4,10 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use wbik::Pose;
-use wbik::ik::{IkSettings, Method, PaperStack, StackSettings, TaskKind};
+use wbik::ik::{
+    IkSettings, IkSettingsBuilder, Method, PaperStack, StackSettings, StackSettingsBuilder,
+};
+use wbik::{Foot, Pose};
 
 use crate::convert;
 use crate::errors;
@@ -32,7 +34,8 @@ const LEVELS: [&str; 4] = ["feet", "com", "head", "posture"];
 /// ``com_gain``, ``head_gain``, ``posture_gain``; dampings ``hard_damping`` (feet and CoM
 /// levels), ``head_damping``, ``posture_damping``; weights ``waist_weight`` (waist orientation
 /// against one joint in the posture level), ``arm_weight`` (velocity weight of the arm joints),
-/// ``torso_posture_weight`` (posture weight of the torso joints).
+/// ``torso_posture_weight`` (posture weight of the torso joints). Gains, dampings and weights
+/// must be finite and >= 0, ``arm_weight`` > 0.
 ///
 /// Raises ``ConfigError`` without a config or for invalid settings.
 #[pyclass(module = "headsteer")]
@@ -102,39 +105,38 @@ impl WholeBodyIk {
                 (q, b)
             }
         };
-        // Unset keywords keep wbik's defaults (IkSettings, StackSettings).
-        let mut settings = IkSettings::default().method(method);
-        let mut gains = StackSettings::default();
-        for (value, field) in [
-            (dt, &mut settings.dt),
-            (limit_gain, &mut settings.limit_gain),
-            (velocity_scale, &mut settings.velocity_scale),
+        // Unset keywords keep wbik's defaults; the builders check every value (ConfigError).
+        type SetIk = fn(IkSettingsBuilder, f64) -> IkSettingsBuilder;
+        let mut settings = IkSettings::builder().method(method);
+        for (value, set) in [
+            (dt, IkSettingsBuilder::dt as SetIk),
+            (limit_gain, IkSettingsBuilder::limit_gain),
+            (velocity_scale, IkSettingsBuilder::velocity_scale),
         ] {
             if let Some(v) = value {
-                *field = v;
+                settings = set(settings, v);
             }
         }
-        for (name, value, field) in [
-            ("feet_gain", feet_gain, &mut gains.feet_gain),
-            ("com_gain", com_gain, &mut gains.com_gain),
-            ("head_gain", head_gain, &mut gains.head_gain),
-            ("posture_gain", posture_gain, &mut gains.posture_gain),
-            ("hard_damping", hard_damping, &mut gains.hard_damping),
-            ("head_damping", head_damping, &mut gains.head_damping),
-            ("posture_damping", posture_damping, &mut gains.posture_damping),
-            ("waist_weight", waist_weight, &mut gains.waist_weight),
-            ("arm_weight", arm_weight, &mut gains.arm_weight),
-            ("torso_posture_weight", torso_posture_weight, &mut gains.torso_posture_weight),
+        let settings = settings.build().map_err(errors::ik)?;
+        type SetStack = fn(StackSettingsBuilder, f64) -> StackSettingsBuilder;
+        let mut gains = StackSettings::builder();
+        for (value, set) in [
+            (feet_gain, StackSettingsBuilder::feet_gain as SetStack),
+            (com_gain, StackSettingsBuilder::com_gain),
+            (head_gain, StackSettingsBuilder::head_gain),
+            (posture_gain, StackSettingsBuilder::posture_gain),
+            (hard_damping, StackSettingsBuilder::hard_damping),
+            (head_damping, StackSettingsBuilder::head_damping),
+            (posture_damping, StackSettingsBuilder::posture_damping),
+            (waist_weight, StackSettingsBuilder::waist_weight),
+            (arm_weight, StackSettingsBuilder::arm_weight),
+            (torso_posture_weight, StackSettingsBuilder::torso_posture_weight),
         ] {
             if let Some(v) = value {
-                if !(v.is_finite() && v >= 0.0) {
-                    return Err(errors::ConfigError::new_err(format!(
-                        "{name} must be finite and >= 0, got {v}"
-                    )));
-                }
-                *field = v;
+                gains = set(gains, v);
             }
         }
+        let gains = gains.build().map_err(errors::ik)?;
         let stack = PaperStack::new(&robot, &base, &q, settings, &gains).map_err(|e| match e {
             // At construction a refused task comes from the settings.
             wbik::ik::IkError::Task(_) => errors::ConfigError::new_err(e.to_string()),
@@ -151,11 +153,8 @@ impl WholeBodyIk {
 
     /// The head frame's target pose, a new 4×4 array (world; m).
     #[getter]
-    fn head_target<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        match &self.stack.ik.task(self.stack.head).kind {
-            TaskKind::FramePose { target, .. } => Ok(convert::pose_array(py, target)),
-            _ => Err(errors::SolverError::new_err("the head task is not a pose task")),
-        }
+    fn head_target<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        convert::pose_array(py, &self.stack.head_target())
     }
 
     /// Sets the CoM's ground-projection target (world x, y; m).
@@ -176,7 +175,8 @@ impl WholeBodyIk {
     /// Sets a sole's target pose (4×4, world; m): the left sole if ``left`` is true, else the
     /// right one.
     fn set_sole_target(&mut self, left: bool, pose: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.stack.set_sole_target(left, convert::pose(pose, "pose")?);
+        let foot = if left { Foot::Left } else { Foot::Right };
+        self.stack.set_sole_target(foot, convert::pose(pose, "pose")?);
         Ok(())
     }
 
@@ -192,8 +192,7 @@ impl WholeBodyIk {
         if let Some(i) = q.iter().position(|x| !x.is_finite()) {
             return Err(PyValueError::new_err(format!("q[{i}] is not finite")));
         }
-        self.stack.set_posture(&q);
-        Ok(())
+        self.stack.set_posture(&q).map_err(errors::ik)
     }
 
     /// Narrows the position limits the IK keeps for joint ``name`` to ``[lower, upper]`` (rad
@@ -202,9 +201,8 @@ impl WholeBodyIk {
     /// an unknown joint, ``ValueError`` for an interval that is empty, not finite or outside
     /// the URDF limits; the limits are then unchanged.
     fn set_position_limits(&mut self, name: &str, lower: f64, upper: f64) -> PyResult<()> {
-        let j = self.stack.ik.model().joint_index(name).map_err(errors::model)?;
+        let j = self.stack.model().joint_index(name).map_err(errors::model)?;
         self.stack
-            .ik
             .set_position_limits(j, lower, upper)
             .map_err(|e| PyValueError::new_err(e.to_string()))
     }
@@ -214,7 +212,7 @@ impl WholeBodyIk {
     /// ``set_position_limits``.
     #[getter]
     fn position_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let limits = self.stack.ik.position_limits();
+        let limits = self.stack.ik().position_limits();
         let d = PyDict::new(py);
         d.set_item("lower", convert::array1(py, &limits.iter().map(|l| l.0).collect::<Vec<_>>()))?;
         d.set_item("upper", convert::array1(py, &limits.iter().map(|l| l.1).collect::<Vec<_>>()))?;
@@ -238,7 +236,7 @@ impl WholeBodyIk {
         let (q, base) = py
             .detach(move || {
                 for _ in 0..ticks {
-                    stack.ik.tick(&mut base, &mut q)?;
+                    stack.tick(&mut base, &mut q)?;
                 }
                 Ok((q, base))
             })
@@ -256,14 +254,14 @@ impl WholeBodyIk {
         base: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, base) = self.config_in(q, base)?;
-        self.stack.ik.solve(&base, &q).map_err(errors::ik)?;
-        Ok(convert::array1(py, self.stack.ik.velocity()))
+        self.stack.solve(&base, &q).map_err(errors::ik)?;
+        Ok(convert::array1(py, self.stack.ik().velocity()))
     }
 
     /// Generalised velocity of the last tick or solve, a new ``(6 + nq,)`` array.
     #[getter]
     fn velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        convert::array1(py, self.stack.ik.velocity())
+        convert::array1(py, self.stack.ik().velocity())
     }
 
     /// What each level did in the last tick, highest priority first: a list of dicts with
@@ -273,7 +271,7 @@ impl WholeBodyIk {
     #[getter]
     fn reports<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         self.stack
-            .ik
+            .ik()
             .reports()
             .iter()
             .enumerate()
@@ -292,14 +290,14 @@ impl WholeBodyIk {
     /// Control period dt (s): each tick integrates the velocity over dt.
     #[getter]
     fn dt(&self) -> f64 {
-        self.stack.ik.settings().dt
+        self.stack.ik().settings().dt
     }
 
     fn __repr__(&self) -> String {
         format!(
             "WholeBodyIk(nq={}, dt={}, levels={:?})",
             self.nq,
-            self.stack.ik.settings().dt,
+            self.stack.ik().settings().dt,
             LEVELS
         )
     }

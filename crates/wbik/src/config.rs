@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
+use zmp_preview::Foot;
 
 use crate::error::ModelError;
 use crate::kinematics::Data;
@@ -216,7 +217,15 @@ impl RobotConfig {
 
     /// Frame ids of the left and right soles.
     pub fn sole_ids(&self, model: &Model) -> Result<(FrameId, FrameId), ModelError> {
-        Ok((model.frame_id(&self.frames.left_sole)?, model.frame_id(&self.frames.right_sole)?))
+        Ok((self.sole_id(model, Foot::Left)?, self.sole_id(model, Foot::Right)?))
+    }
+
+    /// Frame id of one sole.
+    pub fn sole_id(&self, model: &Model, foot: Foot) -> Result<FrameId, ModelError> {
+        model.frame_id(match foot {
+            Foot::Left => &self.frames.left_sole,
+            Foot::Right => &self.frames.right_sole,
+        })
     }
 }
 

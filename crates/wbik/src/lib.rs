@@ -19,3 +19,5 @@ pub use config::{FeetConfig, FrameNames, IkLimitDeg, Robot, RobotConfig};
 pub use error::ModelError;
 pub use kinematics::Data;
 pub use model::{Body, Frame, FrameId, Joint, JointKind, JointLimits, Model, Pose};
+/// Left or right foot: the workspace's one foot type (from `zmp_preview`).
+pub use zmp_preview::Foot;

@@ -13,7 +13,7 @@ struct Setup {
 }
 
 fn setup(method: Method) -> Setup {
-    setup_with(IkSettings::default().method(method), &StackSettings::default())
+    setup_with(IkSettings::builder().method(method).build().unwrap(), &StackSettings::default())
 }
 
 fn setup_with(settings: IkSettings, gains: &StackSettings) -> Setup {
@@ -63,7 +63,7 @@ fn unreachable_head_target_never_moves_feet_or_com() {
     let c0 = (l0.translation.vector + r0.translation.vector) / 2.0;
     // Settle the CoM onto its target first (it starts 0.7 mm off the sole midpoint).
     for _ in 0..200 {
-        stack.ik.tick(&mut base, &mut q).unwrap();
+        stack.tick(&mut base, &mut q).unwrap();
     }
     // Head target 1 m forward and 0.3 m down: far out of reach with the CoM pinned.
     let target = Pose::from_parts(
@@ -74,7 +74,7 @@ fn unreachable_head_target_never_moves_feet_or_com() {
     let (mut worst_foot, mut worst_rot, mut worst_com) = (0.0f64, 0.0f64, 0.0f64);
     let mut closest = f64::MAX;
     for _ in 0..10_000 {
-        stack.ik.tick(&mut base, &mut q).unwrap();
+        stack.tick(&mut base, &mut q).unwrap();
         let (l, r, h, c) = probe.eval(&robot, &base, &q);
         for (a, b) in [(l, l0), (r, r0)] {
             let (dp, dr) = pose_error(&a, &b);
@@ -106,7 +106,7 @@ fn reachable_head_target_converges_with_feet_and_com_unchanged() {
     );
     stack.set_head_target(target);
     for _ in 0..400 {
-        stack.ik.tick(&mut base, &mut q).unwrap();
+        stack.tick(&mut base, &mut q).unwrap();
     }
     let (l, r, h, c) = probe.eval(&robot, &base, &q);
     let (dp, dr) = pose_error(&h, &target);
@@ -125,17 +125,17 @@ fn joint_limits_hold_when_targets_pull_against_them() {
     let (_, _, h0, _) = probe.eval(&robot, &base, &q);
     // Posture asks for every joint 2 rad beyond its upper limit; head yaw target 80° (limit 45°).
     let beyond: Vec<f64> = robot.model.joints().iter().map(|j| j.limits.upper + 2.0).collect();
-    stack.set_posture(&beyond);
+    stack.set_posture(&beyond).unwrap();
     stack.set_head_target(Pose::from_parts(
         Translation3::from(h0.translation.vector),
         UnitQuaternion::from_euler_angles(0.0, 0.0, 80f64.to_radians()) * h0.rotation,
     ));
     let mut hit = 0;
     for _ in 0..2000 {
-        stack.ik.tick(&mut base, &mut q).unwrap();
+        stack.tick(&mut base, &mut q).unwrap();
         assert!(within_limits(&robot, &q), "a joint left its limits");
-        hit += stack.ik.reports().iter().filter(|r| r.constrained).count();
-        for (j, v) in robot.model.joints().iter().zip(stack.ik.velocity()[6..].iter()) {
+        hit += stack.ik().reports().iter().filter(|r| r.constrained).count();
+        for (j, v) in robot.model.joints().iter().zip(stack.ik().velocity()[6..].iter()) {
             assert!(v.abs() <= j.limits.velocity * (1.0 + 1e-9), "{} too fast", j.name);
         }
     }
@@ -166,14 +166,14 @@ fn null_space_and_clarabel_paths_agree() {
             UnitQuaternion::from_euler_angles(0.0, 0.3 * t, 0.9 * t) * h0.rotation,
         );
         a.stack.set_head_target(target);
-        a.stack.ik.set_method(Method::Clarabel);
-        a.stack.ik.solve(&a.base, &a.q).unwrap();
-        let v_ref = a.stack.ik.velocity().to_vec();
-        let certified = a.stack.ik.reports().iter().all(|r| r.exact);
-        a.stack.ik.set_method(Method::NullSpace);
-        a.stack.ik.solve(&a.base, &a.q).unwrap();
-        constrained += a.stack.ik.reports().iter().filter(|r| r.constrained).count();
-        let v = a.stack.ik.velocity();
+        a.stack.set_method(Method::Clarabel);
+        a.stack.solve(&a.base, &a.q).unwrap();
+        let v_ref = a.stack.ik().velocity().to_vec();
+        let certified = a.stack.ik().reports().iter().all(|r| r.exact);
+        a.stack.set_method(Method::NullSpace);
+        a.stack.solve(&a.base, &a.q).unwrap();
+        constrained += a.stack.ik().reports().iter().filter(|r| r.constrained).count();
+        let v = a.stack.ik().velocity();
         let scale = v_ref.iter().map(|x| x.abs()).fold(1.0, f64::max);
         let err = v.iter().zip(&v_ref).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale;
         worst_any = worst_any.max(err);
@@ -181,7 +181,7 @@ fn null_space_and_clarabel_paths_agree() {
             exact_ticks += 1;
             worst_exact = worst_exact.max(err);
         }
-        a.stack.ik.tick(&mut a.base, &mut a.q).unwrap();
+        a.stack.tick(&mut a.base, &mut a.q).unwrap();
     }
     println!(
         "certified ticks {exact_ticks}/{ticks}: worst {worst_exact:e}; all ticks: worst \
@@ -204,14 +204,14 @@ fn non_finite_targets_are_refused_and_state_kept() {
     let mut bad = Pose::identity();
     bad.translation.x = f64::NAN;
     stack.set_head_target(bad);
-    let e = stack.ik.tick(&mut base, &mut q).unwrap_err();
+    let e = stack.tick(&mut base, &mut q).unwrap_err();
     assert!(matches!(e, IkError::NonFinite(_)), "{e}");
     assert_eq!(base, b0);
     assert_eq!(q, q0);
     // A NaN configuration is refused too.
     let mut qn = q.clone();
     qn[3] = f64::NAN;
-    assert!(stack.ik.tick(&mut base, &mut qn).is_err());
+    assert!(stack.tick(&mut base, &mut qn).is_err());
     assert!(qn[3].is_nan() && base == b0);
 }
 
@@ -234,7 +234,7 @@ fn head_reach_with_com_pinned_bounds_the_safe_circle() {
             h0.rotation,
         ));
         for _ in 0..1500 {
-            stack.ik.tick(&mut base, &mut q).unwrap();
+            stack.tick(&mut base, &mut q).unwrap();
         }
         let (_, _, h, c) = probe.eval(&robot, &base, &q);
         let offset = (h.translation.vector - centre).xy();
@@ -269,7 +269,7 @@ fn ik_limits_keep_the_knees_bent_when_the_com_is_pulled_up() {
         let ids: Vec<usize> = knees.iter().map(|k| robot.model.joint_index(k).unwrap()).collect();
         let mut lowest = vec![f64::INFINITY; 2];
         for _ in 0..2000 {
-            stack.ik.tick(&mut base, &mut q).unwrap();
+            stack.tick(&mut base, &mut q).unwrap();
             for (l, &j) in lowest.iter_mut().zip(&ids) {
                 *l = l.min(q[j]);
             }
@@ -297,13 +297,13 @@ fn position_limits_must_narrow_the_model_limits() {
     for (lo, hi) in
         [(l.lower - 0.1, l.upper), (l.lower, l.upper + 0.1), (1.0, 0.5), (f64::NAN, 1.0)]
     {
-        assert!(matches!(stack.ik.set_position_limits(j, lo, hi), Err(IkError::Task(_))));
+        assert!(matches!(stack.set_position_limits(j, lo, hi), Err(IkError::Task(_))));
     }
-    assert!(stack.ik.set_position_limits(robot.model.nq(), 0.0, 1.0).is_err());
-    let before = stack.ik.position_limits().to_vec();
-    stack.ik.set_position_limits(j, 0.5, 1.0).unwrap();
-    assert_eq!(stack.ik.position_limits()[j], (0.5, 1.0));
-    for (k, (a, b)) in before.iter().zip(stack.ik.position_limits()).enumerate() {
+    assert!(stack.set_position_limits(robot.model.nq(), 0.0, 1.0).is_err());
+    let before = stack.ik().position_limits().to_vec();
+    stack.set_position_limits(j, 0.5, 1.0).unwrap();
+    assert_eq!(stack.ik().position_limits()[j], (0.5, 1.0));
+    for (k, (a, b)) in before.iter().zip(stack.ik().position_limits()).enumerate() {
         assert!(k == j || a == b, "joint {k} changed");
     }
 }

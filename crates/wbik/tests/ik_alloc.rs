@@ -28,26 +28,26 @@ fn steady_ticks_do_not_allocate() {
         let mut bounded = false;
         for k in 0..200 {
             stack.set_head_target(target(k as f64 * 0.005, amp));
-            stack.ik.tick(&mut base, &mut q).unwrap();
+            stack.tick(&mut base, &mut q).unwrap();
         }
         let (b0, q0) = (base, q.clone());
         for k in 0..200 {
             stack.set_head_target(target(k as f64 * 0.005, amp));
-            stack.ik.tick(&mut base, &mut q).unwrap();
-            bounded |= stack.ik.reports().iter().any(|r| r.constrained);
+            stack.tick(&mut base, &mut q).unwrap();
+            bounded |= stack.ik().reports().iter().any(|r| r.constrained);
         }
         let (mut b, mut qq) = (b0, q0);
-        let solves0 = stack.ik.qp_solves();
+        let solves0 = stack.ik().qp_solves();
         let info = allocation_counter::measure(|| {
             for k in 0..200 {
                 stack.set_head_target(target(k as f64 * 0.005, amp));
-                stack.ik.tick(&mut b, &mut qq).unwrap();
+                stack.tick(&mut b, &mut qq).unwrap();
             }
         });
         if let Some(expect) = expect_bounds {
             assert_eq!(bounded, expect, "amplitude {amp}: bounds active as intended");
         }
-        let solves = stack.ik.qp_solves() - solves0;
+        let solves = stack.ik().qp_solves() - solves0;
         println!("amplitude {amp}: {solves} Clarabel solves, {} allocations", info.count_total);
         assert_eq!(info.count_total, solves, "amplitude {amp}: allocations beyond Clarabel's");
         assert_eq!(info.count_current, 0, "nothing kept");

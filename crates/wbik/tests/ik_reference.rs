@@ -103,11 +103,14 @@ fn hierarchy_matches_brute_force_enumeration() {
     .enumerate()
     {
         let base = Pose::translation(0.1, -0.2, 0.3);
-        let mut ik =
-            WholeBodyIk::new(model.clone(), settings.clone().method(Method::NullSpace)).unwrap();
-        let l0 = ik.add_level(DAMPING[0]);
-        let l1 = ik.add_level(DAMPING[1]);
-        let l2 = ik.add_level(DAMPING[2]);
+        let mut ik = WholeBodyIk::new(
+            model.clone(),
+            IkSettings { method: Method::NullSpace, ..settings.clone() },
+        )
+        .unwrap();
+        let l0 = ik.add_level(DAMPING[0]).unwrap();
+        let l1 = ik.add_level(DAMPING[1]).unwrap();
+        let l2 = ik.add_level(DAMPING[2]).unwrap();
         ik.add_task(l0, Task::frame_pose(base_id, base).with_gain(GAIN)).unwrap();
         ik.add_task(l1, Task::frame_position(tip_id, target).with_gain(GAIN)).unwrap();
         ik.add_task(l2, Task::posture(posture.to_vec()).with_gain(GAIN)).unwrap();

@@ -41,7 +41,10 @@ mod whole_body;
 mod workspace;
 
 pub use error::IkError;
-pub use settings::{IkSettings, Method, QpSettings};
-pub use stack::{PaperStack, StackSettings};
+pub use settings::{
+    IkSettings, IkSettingsBuilder, Method, QpSettings, QpSettingsBuilder, StackSettings,
+    StackSettingsBuilder,
+};
+pub use stack::{PaperStack, StackTasks};
 pub use task::{ComAxes, Task, TaskKind};
 pub use whole_body::{LevelId, LevelReport, TaskId, WholeBodyIk};

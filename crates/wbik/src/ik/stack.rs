@@ -1,72 +1,24 @@
 //! The paper's stack: feet > centre of mass > head > posture, built from a robot config.
+//!
+//! [`PaperStack`] owns its [`WholeBodyIk`] and hands out only read access to it: the task
+//! kinds, sizes and the row weights that switch tasks on and off are the stack's invariants,
+//! changed only through its own setters.
 
 use std::sync::Arc;
 
 use nalgebra::{UnitQuaternion, Vector3};
+use zmp_preview::Foot;
 
-use super::{ComAxes, IkError, IkSettings, Task, TaskId, WholeBodyIk};
+use super::{
+    ComAxes, IkError, IkSettings, LevelReport, Method, StackSettings, Task, TaskId, TaskKind,
+    WholeBodyIk,
+};
 use crate::config::Robot;
-use crate::model::Pose;
+use crate::model::{Model, Pose};
 
-/// Gains (1/s) and dampings of the paper's stack. Defaults are documented per field.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StackSettings {
-    /// Sole pose gain (default 100: half the error closed each 5 ms tick).
-    pub feet_gain: f64,
-    /// CoM gain (default 100).
-    pub com_gain: f64,
-    /// Head pose gain (default 100).
-    pub head_gain: f64,
-    /// Posture and waist-orientation gain (default 2: a slow return to half-sitting).
-    pub posture_gain: f64,
-    /// Damping of the feet and CoM levels (default 1e-3: corrections shrink by μ²/σ² ~ 1e-6).
-    pub hard_damping: f64,
-    /// Damping of the head level (default 0.02, limits speed at the edge of the reach).
-    pub head_damping: f64,
-    /// Damping of the posture level (default 1e-3).
-    pub posture_damping: f64,
-    /// Weight of the waist's orientation against one joint in the posture level (default
-    /// 100): held firmly, so head motions do not slowly yaw the waist (which would trigger
-    /// rotation steps while the user only looks around).
-    pub waist_weight: f64,
-    /// Velocity weight of the joints that move neither a sole nor the head, i.e. the arms
-    /// (default 100): the upper levels then balance with the legs and torso, and the arms
-    /// stay near their posture instead of swinging to keep the CoM.
-    pub arm_weight: f64,
-    /// Posture weight of the torso joints (those that move the head but no sole) against a
-    /// leg joint's 1 (default 10).
-    pub torso_posture_weight: f64,
-}
-
-impl Default for StackSettings {
-    fn default() -> Self {
-        StackSettings {
-            feet_gain: 100.0,
-            com_gain: 100.0,
-            head_gain: 100.0,
-            posture_gain: 2.0,
-            hard_damping: 1e-3,
-            head_damping: 0.02,
-            posture_damping: 1e-3,
-            waist_weight: 100.0,
-            arm_weight: 100.0,
-            torso_posture_weight: 10.0,
-        }
-    }
-}
-
-/// The paper's four-level stack and the handles of its tasks.
-///
-/// 1. both soles hold their poses;
-/// 2. the CoM's ground projection (and, if its weight is set, its height);
-/// 3. the head frame's pose;
-/// 4. the joints towards half-sitting and the waist upright.
-///
-/// Targets start at the given configuration; move them with the setters.
-#[derive(Debug)]
-pub struct PaperStack {
-    /// The IK.
-    pub ik: WholeBodyIk,
+/// The handles of the paper stack's tasks, to read the tasks through [`PaperStack::ik`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StackTasks {
     /// Left sole pose task (level 1).
     pub left_sole: TaskId,
     /// Right sole pose task (level 1).
@@ -88,10 +40,49 @@ pub struct PaperStack {
     pub waist: TaskId,
 }
 
+impl StackTasks {
+    /// A sole's pose task in the top level.
+    pub fn sole(&self, foot: Foot) -> TaskId {
+        match foot {
+            Foot::Left => self.left_sole,
+            Foot::Right => self.right_sole,
+        }
+    }
+
+    /// A sole's swing-foot task in the CoM level.
+    pub fn swing(&self, foot: Foot) -> TaskId {
+        match foot {
+            Foot::Left => self.left_swing,
+            Foot::Right => self.right_swing,
+        }
+    }
+}
+
+/// The paper's four-level stack.
+///
+/// 1. both soles hold their poses;
+/// 2. the CoM's ground projection (and, if its weight is set, its height);
+/// 3. the head frame's pose;
+/// 4. the joints towards half-sitting and the waist upright.
+///
+/// Targets start at the given configuration; move them with the setters. The setters of
+/// targets the stack built itself cannot fail; [`PaperStack::set_posture`] checks its length.
+#[derive(Debug)]
+pub struct PaperStack {
+    ik: WholeBodyIk,
+    tasks: StackTasks,
+}
+
+/// A setter on one of the stack's own tasks, whose kind and size `PaperStack::new` fixed.
+fn own(result: Result<(), IkError>) {
+    debug_assert!(result.is_ok(), "a stack task refused its own setter: {result:?}");
+}
+
 impl PaperStack {
     /// Builds the stack for `robot` at the configuration `(base, q)`: feet held where they
     /// are, CoM over the midpoint of the soles, head where it is, posture half-sitting.
-    /// The feet and CoM levels are re-projected after every step (`correction_levels = 2`).
+    /// The feet and CoM levels are re-projected after every step: `settings.correction_levels`
+    /// is replaced by 2. Both settings are checked.
     pub fn new(
         robot: &Robot,
         base: &Pose,
@@ -99,6 +90,7 @@ impl PaperStack {
         settings: IkSettings,
         gains: &StackSettings,
     ) -> Result<PaperStack, IkError> {
+        gains.validate()?;
         let model = Arc::new(robot.model.clone());
         let mut data = crate::Data::new(&model);
         model.forward_kinematics(&mut data, base, q)?;
@@ -124,10 +116,10 @@ impl PaperStack {
             }
         }
         ik.set_velocity_weights(&weights)?;
-        let feet = ik.add_level(gains.hard_damping);
-        let com_level = ik.add_level(gains.hard_damping);
-        let head_level = ik.add_level(gains.head_damping);
-        let posture_level = ik.add_level(gains.posture_damping);
+        let feet = ik.add_level(gains.hard_damping)?;
+        let com_level = ik.add_level(gains.hard_damping)?;
+        let head_level = ik.add_level(gains.head_damping)?;
+        let posture_level = ik.add_level(gains.posture_damping)?;
         let left_sole = ik.add_task(feet, Task::frame_pose(l, pl).with_gain(gains.feet_gain))?;
         let right_sole = ik.add_task(feet, Task::frame_pose(r, pr).with_gain(gains.feet_gain))?;
         let com_xy = ik.add_task(
@@ -178,8 +170,7 @@ impl PaperStack {
                 .with_gain(gains.posture_gain)
                 .with_weights(&[gains.waist_weight; 3]),
         )?;
-        Ok(PaperStack {
-            ik,
+        let tasks = StackTasks {
             left_sole,
             right_sole,
             left_swing,
@@ -189,72 +180,127 @@ impl PaperStack {
             head,
             posture,
             waist,
-        })
+        };
+        Ok(PaperStack { ik, tasks })
+    }
+
+    /// The IK, to read: reports, velocity, model, settings, tasks (by [`PaperStack::tasks`]).
+    pub fn ik(&self) -> &WholeBodyIk {
+        &self.ik
+    }
+
+    /// The handles of the stack's tasks.
+    pub fn tasks(&self) -> StackTasks {
+        self.tasks
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Arc<Model> {
+        self.ik.model()
+    }
+
+    /// One IK tick at `(base, q)`, integrated over `dt` (see [`WholeBodyIk::tick`]); on error
+    /// `base` and `q` are left unchanged.
+    pub fn tick(&mut self, base: &mut Pose, q: &mut [f64]) -> Result<&[LevelReport], IkError> {
+        self.ik.tick(base, q)
+    }
+
+    /// Solves the hierarchy at `(base, q)` without integrating (see [`WholeBodyIk::solve`]).
+    pub fn solve(&mut self, base: &Pose, q: &[f64]) -> Result<(), IkError> {
+        self.ik.solve(base, q)
+    }
+
+    /// Replaces the solution method (e.g. to compare paths).
+    pub fn set_method(&mut self, method: Method) {
+        self.ik.set_method(method);
+    }
+
+    /// Narrows joint `joint`'s position limits for the IK (see
+    /// [`WholeBodyIk::set_position_limits`]).
+    pub fn set_position_limits(
+        &mut self,
+        joint: usize,
+        lower: f64,
+        upper: f64,
+    ) -> Result<(), IkError> {
+        self.ik.set_position_limits(joint, lower, upper)
     }
 
     /// Sets the head target pose (world).
     pub fn set_head_target(&mut self, pose: Pose) {
-        self.ik.task_mut(self.head).set_pose_target(pose);
+        own(self.ik.set_pose_target(self.tasks.head, pose));
     }
 
-    /// Sets the CoM ground target (world x, y).
+    /// The head target pose (world).
+    pub fn head_target(&self) -> Pose {
+        match &self.ik.tasks[self.tasks.head.0].kind {
+            TaskKind::FramePose { target, .. } => *target,
+            // `new` made the head a pose task, and nothing changes a task's kind.
+            other => unreachable!("the head task is a {} task", other.name()),
+        }
+    }
+
+    /// Tracks (`true`, the default) or releases the head's position: rows 0..3 of the head
+    /// pose task weighted 1 or 0. Its orientation is always tracked. The controller releases
+    /// the position while stepping, when only head yaw and pitch follow the user.
+    pub fn set_head_position_tracked(&mut self, on: bool) {
+        let w = if on { 1.0 } else { 0.0 };
+        for r in 0..3 {
+            own(self.ik.set_row_weight(self.tasks.head, r, w));
+        }
+    }
+
+    /// Sets the CoM ground target (world x, y; m).
     pub fn set_com_xy(&mut self, x: f64, y: f64) {
-        self.ik.task_mut(self.com_xy).set_com_target(Vector3::new(x, y, 0.0));
+        own(self.ik.set_com_target(self.tasks.com_xy, Vector3::new(x, y, 0.0)));
     }
 
     /// Sets the CoM ground velocity fed forward (m/s, world x, y), e.g. from the preview
     /// controller's CoM trajectory.
     pub fn set_com_velocity(&mut self, vx: f64, vy: f64) {
-        let t = self.ik.task_mut(self.com_xy);
-        t.feedforward[0] = vx;
-        t.feedforward[1] = vy;
+        own(self.ik.set_feedforward(self.tasks.com_xy, &[vx, vy]));
     }
 
-    /// Activates the CoM height task with a target height (m); `None` releases it.
+    /// Activates the CoM height task with a target height (m, world z); `None` releases it.
     pub fn set_com_height(&mut self, z: Option<f64>) {
-        let t = self.ik.task_mut(self.com_z);
+        let id = self.tasks.com_z;
         match z {
             Some(z) => {
-                t.set_com_target(Vector3::new(0.0, 0.0, z));
-                t.weights[0] = 1.0;
+                own(self.ik.set_com_target(id, Vector3::new(0.0, 0.0, z)));
+                own(self.ik.set_weights(id, &[1.0]));
             }
-            None => t.weights[0] = 0.0,
+            None => own(self.ik.set_weights(id, &[0.0])),
         }
     }
 
-    /// Sets a sole's target pose (world); `left` selects the foot.
-    pub fn set_sole_target(&mut self, left: bool, pose: Pose) {
-        let (fixed, swing) = if left {
-            (self.left_sole, self.left_swing)
-        } else {
-            (self.right_sole, self.right_swing)
-        };
-        self.ik.task_mut(fixed).set_pose_target(pose);
-        self.ik.task_mut(swing).set_pose_target(pose);
+    /// Sets a sole's target pose (world), in both its tasks (held and swing).
+    pub fn set_sole_target(&mut self, foot: Foot, pose: Pose) {
+        own(self.ik.set_pose_target(self.tasks.sole(foot), pose));
+        own(self.ik.set_pose_target(self.tasks.swing(foot), pose));
     }
 
     /// Which foot swings: `None` keeps both soles in the top level (standing, double
-    /// support); `Some(left)` moves that sole down to the CoM level for a single support, so
-    /// the supporting foot is strictly above it and never gives way when the swing leg meets
-    /// a joint limit.
-    pub fn set_swing(&mut self, swing: Option<bool>) {
-        let w = |on: bool| if on { 1.0 } else { 0.0 };
-        let (l, r) = (swing == Some(true), swing == Some(false));
-        self.ik.task_mut(self.left_sole).weights.fill(w(!l));
-        self.ik.task_mut(self.right_sole).weights.fill(w(!r));
-        self.ik.task_mut(self.left_swing).weights.fill(w(l));
-        self.ik.task_mut(self.right_swing).weights.fill(w(r));
+    /// support); `Some(foot)` moves that sole down to the CoM level for a single support on
+    /// the other, so the supporting foot is strictly above it and never gives way when the
+    /// swing leg meets a joint limit.
+    pub fn set_swing(&mut self, swing: Option<Foot>) {
+        let w = |on: bool| if on { [1.0; 6] } else { [0.0; 6] };
+        for foot in [Foot::Left, Foot::Right] {
+            let swings = swing == Some(foot);
+            own(self.ik.set_weights(self.tasks.sole(foot), &w(!swings)));
+            own(self.ik.set_weights(self.tasks.swing(foot), &w(swings)));
+        }
     }
 
     /// Sets the waist's target yaw (rad, world z); the waist is kept upright.
     pub fn set_waist_yaw(&mut self, yaw: f64) {
         let rot = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw);
-        self.ik.task_mut(self.waist).set_pose_target(Pose::from_parts(Default::default(), rot));
+        own(self.ik.set_pose_target(self.tasks.waist, Pose::from_parts(Default::default(), rot)));
     }
 
-    /// Sets the posture reference (q order).
-    pub fn set_posture(&mut self, q: &[f64]) {
-        self.ik.task_mut(self.posture).set_posture_target(q);
+    /// Sets the posture reference (q order, `nq` entries; else [`IkError::Size`]).
+    pub fn set_posture(&mut self, q: &[f64]) -> Result<(), IkError> {
+        self.ik.set_posture_target(self.tasks.posture, q)
     }
 }
 

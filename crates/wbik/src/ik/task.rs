@@ -1,5 +1,9 @@
 //! Tasks as plain data: what to track, how hard (gain), how the rows of a task weigh against
 //! each other inside its level, and a target that may change every tick.
+//!
+//! Each kind lives here once: its row count ([`TaskKind::rows`]), its checks against the model
+//! (`TaskKind::check`, run by `add_task`) and its rows, Jacobian and error, at a configuration
+//! (`TaskKind::emit_rows`, run by every tick).
 
 use nalgebra::{Matrix3xX, Matrix6xX, Unit, UnitQuaternion, Vector3};
 
@@ -77,6 +81,19 @@ pub enum TaskKind {
 }
 
 impl TaskKind {
+    /// The kind's name in messages: "frame pose", "frame position", "frame orientation",
+    /// "gaze", "CoM", "posture".
+    pub fn name(&self) -> &'static str {
+        match self {
+            TaskKind::FramePose { .. } => "frame pose",
+            TaskKind::FramePosition { .. } => "frame position",
+            TaskKind::FrameOrientation { .. } => "frame orientation",
+            TaskKind::Gaze { .. } => "gaze",
+            TaskKind::Com { .. } => "CoM",
+            TaskKind::Posture { .. } => "posture",
+        }
+    }
+
     /// Number of rows: 6 for a pose, 3 for a position or orientation, 2 for a gaze, 1 to 3 for
     /// the CoM, one a joint for a posture.
     pub fn rows(&self) -> usize {
@@ -202,61 +219,69 @@ impl TaskKind {
 ///
 /// Each tick the task asks for the velocity `gain · error + feedforward` in task space.
 /// With `gain = 1/dt` a reachable error is corrected in one tick.
+///
+/// Plain data: build one with the constructors and `with_*`, and hand it to
+/// [`super::WholeBodyIk::add_task`], which checks it against the model. After that the IK owns
+/// it and changes it only through its validated setters (by [`super::TaskId`]), so the sizes
+/// stay those of the kind. The setters refuse a wrong kind or size at once; a non-finite target
+/// or feed-forward (which arrive every tick, from outside) is refused by the next tick
+/// ([`IkError::NonFinite`]), which then leaves the configuration unchanged.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Task {
     /// What is tracked.
     pub kind: TaskKind,
-    /// Error gain (1/s).
+    /// Error gain (1/s), finite and ≥ 0.
     pub gain: f64,
-    /// Weight of each row inside the task's level (cost is `Σ wᵢ rᵢ²`); length = rows.
+    /// Weight of each row inside the task's level (cost is `Σ wᵢ rᵢ²`), finite and ≥ 0;
+    /// length = rows. A zero weight switches its row off.
     pub weights: Vec<f64>,
     /// Feed-forward task velocity (same rows as the task: m/s, rad/s), zero by default.
     pub feedforward: Vec<f64>,
 }
 
 impl Task {
-    fn new(kind: TaskKind, rows: usize) -> Task {
+    fn new(kind: TaskKind) -> Task {
+        let rows = kind.rows();
         Task { kind, gain: 100.0, weights: vec![1.0; rows], feedforward: vec![0.0; rows] }
     }
 
     /// A 6D pose task.
     pub fn frame_pose(frame: FrameId, target: Pose) -> Task {
-        Task::new(TaskKind::FramePose { frame, target }, 6)
+        Task::new(TaskKind::FramePose { frame, target })
     }
 
     /// A position task.
     pub fn frame_position(frame: FrameId, target: Vector3<f64>) -> Task {
-        Task::new(TaskKind::FramePosition { frame, target }, 3)
+        Task::new(TaskKind::FramePosition { frame, target })
     }
 
     /// An orientation task.
     pub fn frame_orientation(frame: FrameId, target: UnitQuaternion<f64>) -> Task {
-        Task::new(TaskKind::FrameOrientation { frame, target }, 3)
+        Task::new(TaskKind::FrameOrientation { frame, target })
     }
 
     /// A gaze (axis-alignment) task.
     pub fn gaze(frame: FrameId, axis: Unit<Vector3<f64>>, direction: Unit<Vector3<f64>>) -> Task {
-        Task::new(TaskKind::Gaze { frame, axis, direction }, 2)
+        Task::new(TaskKind::Gaze { frame, axis, direction })
     }
 
     /// A centre-of-mass task.
     pub fn com(axes: ComAxes, target: Vector3<f64>) -> Task {
-        Task::new(TaskKind::Com { axes, target }, axes.rows().len())
+        Task::new(TaskKind::Com { axes, target })
     }
 
     /// A posture task over all joints.
     pub fn posture(target: Vec<f64>) -> Task {
-        let n = target.len();
-        Task::new(TaskKind::Posture { target }, n)
+        Task::new(TaskKind::Posture { target })
     }
 
-    /// Sets the gain (1/s).
+    /// Sets the gain (1/s); checked by `add_task`.
     pub fn with_gain(mut self, gain: f64) -> Task {
         self.gain = gain;
         self
     }
 
-    /// Sets the per-row weights.
+    /// Sets the per-row weights; checked by `add_task`.
     pub fn with_weights(mut self, weights: &[f64]) -> Task {
         self.weights = weights.to_vec();
         self
@@ -267,55 +292,91 @@ impl Task {
         self.kind.rows()
     }
 
-    /// Checks the task against `model`: row sizes, signs, and the kind (see
-    /// [`TaskKind::check`]).
+    /// Checks the task against `model`: the sizes of weights and feed-forward, the signs of
+    /// gain and weights, and the kind (see [`TaskKind::check`]).
     pub(crate) fn check(&self, model: &Model) -> Result<(), IkError> {
-        let task = self;
-        let rows = task.rows();
-        if task.weights.len() != rows || task.feedforward.len() != rows {
-            return Err(IkError::Task(format!(
-                "weights and feedforward must have {rows} entries, got {} and {}",
-                task.weights.len(),
-                task.feedforward.len()
-            )));
-        }
-        if task.weights.iter().any(|w| *w < 0.0) || task.gain < 0.0 {
-            return Err(IkError::Task("weights and gain must be non-negative".into()));
-        }
-        task.kind.check(model)
+        let rows = self.rows();
+        size("weights", rows, self.weights.len())?;
+        size("feedforward", rows, self.feedforward.len())?;
+        check_gain(self.gain)?;
+        check_weights(&self.weights)?;
+        self.kind.check(model)
     }
 
-    /// Replaces the target pose of a pose task (other kinds: position or orientation part).
-    pub fn set_pose_target(&mut self, pose: Pose) {
+    /// Replaces the target of a pose task; of a position task, with the pose's translation;
+    /// of an orientation task, with its rotation (world). Other kinds: [`IkError::WrongKind`].
+    pub fn set_pose_target(&mut self, pose: Pose) -> Result<(), IkError> {
         match &mut self.kind {
             TaskKind::FramePose { target, .. } => *target = pose,
             TaskKind::FramePosition { target, .. } => *target = pose.translation.vector,
             TaskKind::FrameOrientation { target, .. } => *target = pose.rotation,
-            _ => {}
+            other => return Err(wrong_kind("a pose target", other)),
         }
+        Ok(())
     }
 
-    /// Replaces the target of a CoM task.
-    pub fn set_com_target(&mut self, com: Vector3<f64>) {
-        if let TaskKind::Com { target, .. } = &mut self.kind {
-            *target = com;
+    /// Replaces the target of a CoM task (world, m; components the task does not control are
+    /// ignored).
+    pub fn set_com_target(&mut self, com: Vector3<f64>) -> Result<(), IkError> {
+        match &mut self.kind {
+            TaskKind::Com { target, .. } => *target = com,
+            other => return Err(wrong_kind("a CoM target", other)),
         }
+        Ok(())
     }
 
-    /// Replaces the direction of a gaze task.
-    pub fn set_gaze_direction(&mut self, dir: Unit<Vector3<f64>>) {
-        if let TaskKind::Gaze { direction, .. } = &mut self.kind {
-            *direction = dir;
+    /// Replaces the world direction of a gaze task.
+    pub fn set_gaze_direction(&mut self, dir: Unit<Vector3<f64>>) -> Result<(), IkError> {
+        match &mut self.kind {
+            TaskKind::Gaze { direction, .. } => *direction = dir,
+            other => return Err(wrong_kind("a gaze direction", other)),
         }
+        Ok(())
     }
 
-    /// Replaces the reference of a posture task (same length).
-    pub fn set_posture_target(&mut self, q: &[f64]) {
-        if let TaskKind::Posture { target } = &mut self.kind
-            && target.len() == q.len()
-        {
-            target.copy_from_slice(q);
+    /// Replaces the reference of a posture task (q order, same length).
+    pub fn set_posture_target(&mut self, q: &[f64]) -> Result<(), IkError> {
+        match &mut self.kind {
+            TaskKind::Posture { target } => {
+                size("posture target", target.len(), q.len())?;
+                target.copy_from_slice(q);
+            }
+            other => return Err(wrong_kind("a posture target", other)),
         }
+        Ok(())
+    }
+
+    /// Replaces the gain (1/s; finite, ≥ 0).
+    pub fn set_gain(&mut self, gain: f64) -> Result<(), IkError> {
+        check_gain(gain)?;
+        self.gain = gain;
+        Ok(())
+    }
+
+    /// Replaces the row weights (one per row; finite, ≥ 0; 0 switches a row off).
+    pub fn set_weights(&mut self, weights: &[f64]) -> Result<(), IkError> {
+        size("weights", self.weights.len(), weights.len())?;
+        check_weights(weights)?;
+        self.weights.copy_from_slice(weights);
+        Ok(())
+    }
+
+    /// Replaces the weight of row `row` (finite, ≥ 0; 0 switches the row off).
+    pub fn set_row_weight(&mut self, row: usize, weight: f64) -> Result<(), IkError> {
+        let rows = self.weights.len();
+        if row >= rows {
+            return Err(IkError::Task(format!("row {row} of a task with {rows} rows")));
+        }
+        check_weights(&[weight])?;
+        self.weights[row] = weight;
+        Ok(())
+    }
+
+    /// Replaces the feed-forward task velocity (one per row: m/s, rad/s).
+    pub fn set_feedforward(&mut self, feedforward: &[f64]) -> Result<(), IkError> {
+        size("feedforward", self.feedforward.len(), feedforward.len())?;
+        self.feedforward.copy_from_slice(feedforward);
+        Ok(())
     }
 
     /// Whether every number in the task is finite.
@@ -334,5 +395,28 @@ impl Task {
             TaskKind::Posture { target } => fin(target),
         };
         kind_ok && self.gain.is_finite() && fin(&self.weights) && fin(&self.feedforward)
+    }
+}
+
+fn wrong_kind(setter: &'static str, kind: &TaskKind) -> IkError {
+    IkError::WrongKind { setter, kind: kind.name() }
+}
+
+fn size(what: &'static str, expected: usize, got: usize) -> Result<(), IkError> {
+    if expected == got { Ok(()) } else { Err(IkError::Size { what, expected, got }) }
+}
+
+fn check_gain(gain: f64) -> Result<(), IkError> {
+    if gain.is_finite() && gain >= 0.0 {
+        Ok(())
+    } else {
+        Err(IkError::Task(format!("gain {gain} must be finite and >= 0")))
+    }
+}
+
+fn check_weights(weights: &[f64]) -> Result<(), IkError> {
+    match weights.iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
+        None => Ok(()),
+        Some(w) => Err(IkError::Task(format!("weight {w} must be finite and >= 0"))),
     }
 }

@@ -3,19 +3,35 @@
 
 use std::sync::Arc;
 
+use nalgebra::{Unit, Vector3};
+
 use super::qp::{DenseQp, QpCache};
 use super::workspace::Workspace;
 use super::{IkError, IkSettings, Method, Task};
 use crate::kinematics::Data;
 use crate::model::{Model, Pose};
 
-/// Handle of a level.
+/// Handle of a level, from [`WholeBodyIk::add_level`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct LevelId(pub usize);
+pub struct LevelId(pub(super) usize);
 
-/// Handle of a task.
+impl LevelId {
+    /// The level's index, 0 = highest priority.
+    pub fn index(self) -> usize {
+        self.0
+    }
+}
+
+/// Handle of a task, from [`WholeBodyIk::add_task`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct TaskId(pub usize);
+pub struct TaskId(pub(super) usize);
+
+impl TaskId {
+    /// The task's index, in the order tasks were added (as in [`IkError::NonFinite`]).
+    pub fn index(self) -> usize {
+        self.0
+    }
+}
 
 /// What one level did in the last tick.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -49,8 +65,8 @@ pub(super) struct Level {
 /// let (mut base, mut q) = robot.config.half_sitting(&robot.model).unwrap();
 /// let model = std::sync::Arc::new(robot.model.clone());
 /// let mut ik = WholeBodyIk::new(model.clone(), IkSettings::default()).unwrap();
-/// let feet = ik.add_level(1e-6);
-/// let head = ik.add_level(1e-2);
+/// let feet = ik.add_level(1e-6).unwrap();
+/// let head = ik.add_level(1e-2).unwrap();
 /// let head_frame = model.frame_id("HEAD_LINK1").unwrap();
 /// let mut target = wbik::Pose::identity();
 /// let id = ik.add_task(head, Task::frame_pose(head_frame, target)).unwrap();
@@ -63,7 +79,6 @@ pub struct WholeBodyIk {
     pub(super) settings: IkSettings,
     pub(super) levels: Vec<Level>,
     pub(super) tasks: Vec<Task>,
-    pub(super) task_level: Vec<usize>,
     pub(super) ws: Workspace,
     pub(super) qp: QpCache,
     pub(super) problem: DenseQp,
@@ -88,7 +103,6 @@ impl WholeBodyIk {
             settings,
             levels: Vec::new(),
             tasks: Vec::new(),
-            task_level: Vec::new(),
             qp,
             problem: DenseQp::default(),
             reports: Vec::new(),
@@ -170,26 +184,31 @@ impl WholeBodyIk {
         self.settings.bound_rounds = rounds;
     }
 
-    /// Appends a level below the existing ones, with damping `μ` (task units; ≥ 0).
-    pub fn add_level(&mut self, damping: f64) -> LevelId {
-        let damping = if damping.is_finite() && damping >= 0.0 { damping } else { 0.0 };
+    /// Appends a level below the existing ones, with damping `μ` (task units; finite, ≥ 0).
+    /// A level without damping must have full row rank in its free space, or its solve fails.
+    pub fn add_level(&mut self, damping: f64) -> Result<LevelId, IkError> {
+        if !(damping.is_finite() && damping >= 0.0) {
+            return Err(IkError::Damping(damping));
+        }
         self.levels.push(Level { damping, tasks: Vec::new(), rows: 0 });
         self.reports.push(LevelReport::default());
-        LevelId(self.levels.len() - 1)
+        Ok(LevelId(self.levels.len() - 1))
     }
 
-    /// Adds a task to a level.
+    /// Number of levels.
+    pub fn level_count(&self) -> usize {
+        self.levels.len()
+    }
+
+    /// Adds a task to a level, after checking it against the model ([`Task`]).
     pub fn add_task(&mut self, level: LevelId, task: Task) -> Result<TaskId, IkError> {
-        let nlev = self.levels.len();
-        let lev = self
-            .levels
-            .get_mut(level.0)
-            .ok_or_else(|| IkError::Task(format!("level {} of {nlev} does not exist", level.0)))?;
+        let count = self.levels.len();
+        let lev =
+            self.levels.get_mut(level.0).ok_or(IkError::UnknownLevel { level: level.0, count })?;
         task.check(&self.model)?;
         lev.tasks.push(self.tasks.len());
         lev.rows += task.rows();
         self.tasks.push(task);
-        self.task_level.push(level.0);
         let m_max = self.levels.iter().map(|l| l.rows).max().unwrap_or(1);
         if m_max > self.ws.m_max {
             self.ws = Workspace::new(self.model.nv(), m_max);
@@ -198,13 +217,64 @@ impl WholeBodyIk {
     }
 
     /// A task, to read.
-    pub fn task(&self, id: TaskId) -> &Task {
-        &self.tasks[id.0]
+    pub fn task(&self, id: TaskId) -> Result<&Task, IkError> {
+        let count = self.tasks.len();
+        self.tasks.get(id.0).ok_or(IkError::UnknownTask { task: id.0, count })
     }
 
-    /// A task, to change its target, gain or weights between ticks (not its kind's size).
-    pub fn task_mut(&mut self, id: TaskId) -> &mut Task {
-        &mut self.tasks[id.0]
+    /// Number of tasks.
+    pub fn task_count(&self) -> usize {
+        self.tasks.len()
+    }
+
+    /// The task `id`, to change it through one of its validated setters.
+    fn task_slot(&mut self, id: TaskId) -> Result<&mut Task, IkError> {
+        let count = self.tasks.len();
+        self.tasks.get_mut(id.0).ok_or(IkError::UnknownTask { task: id.0, count })
+    }
+
+    /// Replaces a task's target pose (world; see [`Task::set_pose_target`]).
+    pub fn set_pose_target(&mut self, id: TaskId, pose: Pose) -> Result<(), IkError> {
+        self.task_slot(id)?.set_pose_target(pose)
+    }
+
+    /// Replaces a CoM task's target (world, m).
+    pub fn set_com_target(&mut self, id: TaskId, com: Vector3<f64>) -> Result<(), IkError> {
+        self.task_slot(id)?.set_com_target(com)
+    }
+
+    /// Replaces a gaze task's world direction.
+    pub fn set_gaze_direction(
+        &mut self,
+        id: TaskId,
+        direction: Unit<Vector3<f64>>,
+    ) -> Result<(), IkError> {
+        self.task_slot(id)?.set_gaze_direction(direction)
+    }
+
+    /// Replaces a posture task's reference (q order, `nq` entries).
+    pub fn set_posture_target(&mut self, id: TaskId, q: &[f64]) -> Result<(), IkError> {
+        self.task_slot(id)?.set_posture_target(q)
+    }
+
+    /// Replaces a task's gain (1/s).
+    pub fn set_gain(&mut self, id: TaskId, gain: f64) -> Result<(), IkError> {
+        self.task_slot(id)?.set_gain(gain)
+    }
+
+    /// Replaces a task's row weights (one per row; 0 switches a row off).
+    pub fn set_weights(&mut self, id: TaskId, weights: &[f64]) -> Result<(), IkError> {
+        self.task_slot(id)?.set_weights(weights)
+    }
+
+    /// Replaces the weight of one row of a task.
+    pub fn set_row_weight(&mut self, id: TaskId, row: usize, weight: f64) -> Result<(), IkError> {
+        self.task_slot(id)?.set_row_weight(row, weight)
+    }
+
+    /// Replaces a task's feed-forward velocity (one per row: m/s, rad/s).
+    pub fn set_feedforward(&mut self, id: TaskId, feedforward: &[f64]) -> Result<(), IkError> {
+        self.task_slot(id)?.set_feedforward(feedforward)
     }
 
     /// Clarabel solves since construction (levels whose bounds were active).
