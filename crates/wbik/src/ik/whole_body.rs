@@ -50,10 +50,12 @@ pub struct LevelReport {
     pub exact: bool,
 }
 
+/// One level: its damping `μ` (task units) and its tasks, by index into `WholeBodyIk::tasks`.
 #[derive(Debug, Clone)]
 pub(super) struct Level {
     pub(super) damping: f64,
     pub(super) tasks: Vec<usize>,
+    /// Rows of all its tasks (switched-off rows included): sizes the workspace.
     pub(super) rows: usize,
 }
 
@@ -397,6 +399,10 @@ impl WholeBodyIk {
         Ok(())
     }
 
+    /// Bounds of the generalised velocity at joint positions `q`, in the weighted coordinates
+    /// `u = v / scale`: per joint the velocity limit (`velocity_scale` of the URDF's) less what
+    /// this tick already spent, and `limit_gain` of the distance to each position limit per
+    /// `dt`; a joint outside its limits is driven back in. The base is free.
     fn bounds(&mut self, q: &[f64]) {
         let (dt, xi, vs) =
             (self.settings.dt, self.settings.limit_gain, self.settings.velocity_scale);

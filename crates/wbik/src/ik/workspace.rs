@@ -5,6 +5,7 @@ use nalgebra::{Matrix3xX, Matrix6xX};
 
 use super::dense::{Buf, dot};
 
+/// The scratch of one solve: `n = 6 + nq` velocities, up to `m_max` rows a level.
 #[derive(Debug, Clone)]
 pub(super) struct Workspace {
     pub(super) n: usize,
@@ -12,8 +13,11 @@ pub(super) struct Workspace {
     /// The level's weighted rows, one per buffer column (row `i` of A is `a.col(i, n)`).
     pub(super) a: Buf,
     pub(super) b: Vec<f64>,
+    /// Orthonormal basis of the velocity space; columns `s..n` span the free space left.
     pub(super) z: Buf,
+    /// The solution so far (levels solved), weighted coordinates.
     pub(super) v: Vec<f64>,
+    /// A level's candidate solution, checked against the bounds before it replaces `v`.
     pub(super) cand: Vec<f64>,
     /// `M = A Z` by rows: row `i` of M (length d) is `mt.col(i, d)`; i.e. `Mᵀ`, column-major,
     /// which is also the matrix the rank-revealing QR factors.
@@ -25,12 +29,15 @@ pub(super) struct Workspace {
     pub(super) tau: Vec<f64>,
     pub(super) norms: Vec<f64>,
     pub(super) tmp: Vec<f64>,
+    /// Velocity bounds, weighted coordinates (the base rows are unbounded).
     pub(super) lb: Vec<f64>,
     pub(super) ub: Vec<f64>,
+    /// Joints whose bound rows the reduced QP includes.
     pub(super) active: Vec<bool>,
     pub(super) q_new: Vec<f64>,
     /// Velocity already spent this tick (the main step, during the correction).
     pub(super) spent: Vec<f64>,
+    /// Velocity of the whole tick: the main step plus the corrections.
     pub(super) total: Vec<f64>,
     pub(super) jac6: Matrix6xX<f64>,
     pub(super) jcom: Matrix3xX<f64>,
