@@ -15,7 +15,7 @@ pub mod plot;
 pub mod replay;
 mod run;
 
-pub use run::{RunFailure, World, run_scenario};
+pub use run::{RunFailure, World, run_scenario, run_scenario_observed};
 
 pub use controller::{
     AXES, Command, CommandError, Config, Controller, ControllerError, ControllerSettings, Event,

@@ -27,8 +27,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use headsteer::sim::soak;
 use headsteer::{
-    Config, ControllerError, Scenario, SimulationSettings, Summary, World, plot, replay,
-    run_scenario,
+    Config, ControllerError, FnObserver, Observer, Scenario, SimulationSettings, Summary, Tick,
+    World, plot, replay, run_scenario_observed,
 };
 use headsteer::{live, mouse};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
@@ -65,6 +65,10 @@ enum Cmd {
         /// Print one JSON object with the run's measurements on stdout.
         #[arg(long)]
         json: bool,
+        /// Print the controller's events as they happen, one line each (time, kind, what):
+        /// on stdout, or on stderr with --json.
+        #[arg(long)]
+        events: bool,
         /// Record the run into this MCAP file (opens in Foxglove; `headsteer replay` checks it).
         #[arg(long, value_name = "FILE.mcap")]
         log: Option<PathBuf>,
@@ -212,8 +216,19 @@ fn run_one(
     world: World,
     bar: ProgressBar,
 ) -> CliResult<Summary> {
-    let summary =
-        run_scenario(config, scenario, world, log, |f| bar.set_position((f * 1000.0) as u64))?;
+    run_one_observed(config, scenario, log, world, bar, &mut [])
+}
+
+fn run_one_observed(
+    config: Config,
+    scenario: &Scenario,
+    log: Option<&Path>,
+    world: World,
+    bar: ProgressBar,
+    extra: &mut [&mut dyn Observer],
+) -> CliResult<Summary> {
+    let progress = |f: f64| bar.set_position((f * 1000.0) as u64);
+    let summary = run_scenario_observed(config, scenario, world, log, progress, extra)?;
     bar.finish_and_clear();
     Ok(summary)
 }
@@ -541,11 +556,31 @@ fn main() -> ExitCode {
         Some(Cmd::Model { robot }) => {
             load_config(&robot).and_then(|c| model_summary(&c)).map_err(Into::into)
         }
-        Some(Cmd::Run { scenario, world, robot, json, log }) => {
+        Some(Cmd::Run { scenario, world, robot, json, events, log }) => {
             load_config(&robot).map_err(Into::into).and_then(|config| {
                 let scenario = load_scenario(&scenario)?;
                 let bar = progress_bar(&scenario.name);
-                let summary = run_one(config, &scenario, log.as_deref(), world, bar)?;
+                let summary = if events {
+                    let printer = bar.clone();
+                    let mut print = FnObserver(move |t: &Tick<'_>| {
+                        for e in &t.state.events {
+                            let line = format!("{:9.3} s  {:<19} {e}", t.state.time, e.name());
+                            printer.suspend(|| {
+                                if json { eprintln!("{line}") } else { println!("{line}") }
+                            });
+                        }
+                    });
+                    run_one_observed(
+                        config,
+                        &scenario,
+                        log.as_deref(),
+                        world,
+                        bar,
+                        &mut [&mut print],
+                    )?
+                } else {
+                    run_one(config, &scenario, log.as_deref(), world, bar)?
+                };
                 if json {
                     let text = serde_json::to_string(&summary)
                         .map_err(|e| ControllerError::Scenario(e.to_string()))?;

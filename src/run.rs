@@ -56,15 +56,27 @@ pub fn run_scenario(
     log: Option<&Path>,
     progress: impl FnMut(f64),
 ) -> Result<Summary, RunFailure> {
+    run_scenario_observed(config, scenario, world, log, progress, &mut [])
+}
+
+/// [`run_scenario`], with more observers of every tick (after the recorder and the log).
+pub fn run_scenario_observed(
+    config: Config,
+    scenario: &Scenario,
+    world: World,
+    log: Option<&Path>,
+    progress: impl FnMut(f64),
+    extra: &mut [&mut dyn Observer],
+) -> Result<Summary, RunFailure> {
     match world {
         World::Kinematic => {
             let mut runner = Runner::new(Controller::new(config)?, Kinematic);
-            run_on(&mut runner, scenario, log, None, progress)
+            run_on(&mut runner, scenario, log, None, progress, extra)
         }
         World::Rapier => {
             let mut sim = Simulation::for_scenario(config, &scenario.name)?;
             let scene = scenario_scene_name(&scenario.name);
-            run_on(sim.runner_mut(), scenario, log, Some(scene), progress)
+            run_on(sim.runner_mut(), scenario, log, Some(scene), progress, extra)
         }
     }
 }
@@ -75,6 +87,7 @@ fn run_on<P: Plant>(
     log: Option<&Path>,
     scene: Option<&str>,
     mut progress: impl FnMut(f64),
+    extra: &mut [&mut dyn Observer],
 ) -> Result<Summary, RunFailure>
 where
     RunFailure: From<P::Error>,
@@ -100,6 +113,9 @@ where
     let mut observers: Vec<&mut dyn Observer> = vec![&mut bar];
     if let Some(l) = logger.as_mut() {
         observers.push(l);
+    }
+    for o in extra.iter_mut() {
+        observers.push(&mut **o);
     }
     let summary = match runner.run_scenario(scenario, &mut observers) {
         Ok(s) => s,

@@ -35,6 +35,21 @@ fn run_prints_one_json_object() {
 }
 
 #[test]
+fn run_events_prints_one_line_per_event_beside_the_json() {
+    let out = headsteer(&["run", "--scenario", "turn-on-spot", "--json", "--events"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(String::from_utf8(out.stdout).unwrap().trim()).unwrap();
+    let events = String::from_utf8(out.stderr).unwrap();
+    let touchdowns: Vec<&str> = events.lines().filter(|l| l.contains(" touchdown ")).collect();
+    // A second route: the recorder's step count.
+    assert_eq!(touchdowns.len() as u64, v["steps"].as_u64().unwrap(), "{events}");
+    assert!(touchdowns[0].contains("step 1: "), "{}", touchdowns[0]);
+    let first_time: f64 = touchdowns[0].split_whitespace().next().unwrap().parse().unwrap();
+    assert!(first_time > 0.0 && first_time < v["duration_s"].as_f64().unwrap());
+}
+
+#[test]
 fn scenarios_lists_the_three() {
     let out = headsteer(&["scenarios"]);
     assert!(out.status.success());

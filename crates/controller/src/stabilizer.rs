@@ -154,7 +154,7 @@ impl StabilizerSettingsBuilder {
     }
 }
 
-/// What the stabilizer reads from the robot at one tick: per foot `[LEFT, RIGHT]`.
+/// What the stabilizer reads from the robot at one tick: per foot `[left, right]` (index with `Foot`).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct FootReading {
     /// Normal force, N.
@@ -176,7 +176,7 @@ pub struct Stabilizer {
     half_sole: Vector2<f64>,
     data: Data,
     jacobian: Matrix6xX<f64>,
-    /// Sole roll and pitch offsets (about the sole's own x and y), rad, `[LEFT, RIGHT]`.
+    /// Sole roll and pitch offsets (about the sole's own x and y), rad, `[left, right]`.
     tilt: [Vector2<f64>; 2],
     /// Height of the left sole above the right one added by the force law, m.
     height: f64,

@@ -71,6 +71,83 @@ pub enum Event {
     Failed(ControllerError),
 }
 
+impl Event {
+    /// A short snake_case name of the event's kind (`"step_planned"`, `"touchdown"`, ...), as
+    /// the Python binding and `headsteer run --events` print it.
+    pub const fn name(&self) -> &'static str {
+        match self {
+            Event::PhaseChanged { .. } => "phase_changed",
+            Event::StepTriggered(_) => "step_triggered",
+            Event::HeadStopped { .. } => "head_stopped",
+            Event::Straightened => "straightened",
+            Event::StepRejected { .. } => "step_rejected",
+            Event::NoSafeStep => "no_safe_step",
+            Event::StepPlanned { .. } => "step_planned",
+            Event::Touchdown { .. } => "touchdown",
+            Event::PlanCompleted { .. } => "plan_completed",
+            Event::RecoveryImpossible { .. } => "recovery_impossible",
+            Event::CommandRefused(_) => "command_refused",
+            Event::Failed(_) => "failed",
+        }
+    }
+}
+
+fn plan_kind_name(kind: PlanKind) -> &'static str {
+    match kind {
+        PlanKind::Translation => "translation",
+        PlanKind::Rotation => "rotation",
+        PlanKind::Recovery => "recovery",
+    }
+}
+
+/// One line for a person: what happened, with its numbers (SI, angles in degrees).
+impl std::fmt::Display for Event {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Event::PhaseChanged { from, to } => write!(f, "phase {} -> {}", from.name(), to.name()),
+            Event::StepTriggered(Trigger::SafeCircle { distance, .. }) => {
+                write!(f, "step triggered: head projection {distance:.3} m from the centre")
+            }
+            Event::StepTriggered(Trigger::Lean { tilt, .. }) => {
+                write!(f, "step triggered: waist lean {:.1} deg", tilt.to_degrees())
+            }
+            Event::StepTriggered(Trigger::Yaw { relative_yaw }) => {
+                write!(
+                    f,
+                    "step triggered: head yaw {:.1} deg from the waist",
+                    relative_yaw.to_degrees()
+                )
+            }
+            Event::HeadStopped { timed_out: false } => write!(f, "head stopped"),
+            Event::HeadStopped { timed_out: true } => write!(f, "head stop timed out"),
+            Event::Straightened => write!(f, "chest and waist straight"),
+            Event::StepRejected { foot, scale, reason } => {
+                write!(f, "{} step at scale {scale:.2} rejected: {reason}", foot.name())
+            }
+            Event::NoSafeStep => write!(f, "no safe step: recovering to half-sitting"),
+            Event::StepPlanned { kind, scale, footsteps } => {
+                let n = footsteps.len();
+                let steps = if n == 1 { "step" } else { "steps" };
+                write!(f, "{} plan: {n} {steps}, scale {scale:.2}", plan_kind_name(*kind))
+            }
+            Event::Touchdown { step, footstep } => write!(
+                f,
+                "step {step}: {} foot down at ({:.3}, {:.3}) m, yaw {:.1} deg",
+                footstep.foot.name(),
+                footstep.position.x,
+                footstep.position.y,
+                footstep.yaw.to_degrees()
+            ),
+            Event::PlanCompleted { kind } => write!(f, "{} plan completed", plan_kind_name(*kind)),
+            Event::RecoveryImpossible { reason } => {
+                write!(f, "no recovery plan ({reason}): standing where it is")
+            }
+            Event::CommandRefused(why) => write!(f, "command refused: {why}"),
+            Event::Failed(e) => write!(f, "tick failed, configuration kept: {e}"),
+        }
+    }
+}
+
 /// What the controller reports after each tick. Poses and points are in the world frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct State {

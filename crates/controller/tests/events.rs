@@ -133,3 +133,22 @@ fn a_plan_is_reported_with_its_kind() {
     assert!(!kinds.is_empty(), "the push should make the robot step");
     assert_eq!(kinds[0], (PlanKind::Translation, 1.0, 1));
 }
+
+#[test]
+fn events_name_themselves_and_read_as_one_line() {
+    let (t, _) = run(&Scenario::builtin("turn-on-spot").unwrap(), |_, _| {});
+    let (step, footstep) = t.touchdowns[0];
+    let down = Event::Touchdown { step, footstep };
+    assert_eq!(down.name(), "touchdown");
+    let line = down.to_string();
+    assert!(line.starts_with("step 1: ") && line.contains(" foot down at ("), "{line}");
+    assert!(!line.contains('\n'));
+    let refused = Event::CommandRefused(CommandError::OutOfRange { axis: "yaw", value: 2.0 });
+    assert_eq!(refused.name(), "command_refused");
+    assert_eq!(refused.to_string(), "command refused: axis yaw = 2 is outside [-1, 1]");
+    let plan =
+        Event::StepPlanned { kind: PlanKind::Rotation, scale: 1.0, footsteps: vec![footstep] };
+    assert_eq!(plan.to_string(), "rotation plan: 1 step, scale 1.00");
+    let change = Event::PhaseChanged { from: Phase::Steering, to: Phase::Stopping };
+    assert_eq!(change.to_string(), "phase steering -> stopping");
+}

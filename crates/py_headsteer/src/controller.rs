@@ -2,12 +2,12 @@
 //! one loop in the kinematic world.
 
 use controller::{
-    Command, Config, Controller as RsController, ControllerError, Kinematic, Runner, Scenario,
-    State,
+    Command, Config, Controller as RsController, ControllerError, Event, Kinematic, Runner,
+    Scenario, State,
 };
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 use runlog::{LogError, Logger, RunInfo};
 use stepper::Phase;
 use zmp_preview::{Foot, Footstep};
@@ -61,6 +61,18 @@ fn command_of(obj: &Bound<'_, PyAny>) -> PyResult<Command> {
     Ok(Command::new(axes))
 }
 
+/// The tick's events as a list of ``{"kind": name, "message": one line}`` dicts.
+pub fn events<'py>(py: Python<'py>, events: &[Event]) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    for e in events {
+        let d = PyDict::new(py);
+        d.set_item("kind", e.name())?;
+        d.set_item("message", e.to_string())?;
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
 fn state_dict<'py>(py: Python<'py>, s: &State) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("t", s.time)?;
@@ -73,6 +85,7 @@ fn state_dict<'py>(py: Python<'py>, s: &State) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("steps", s.steps)?;
     d.set_item("filtered", convert::array1(py, &s.filtered))?;
     d.set_item("refused", s.refused)?;
+    d.set_item("events", events(py, &s.events)?)?;
     Ok(d)
 }
 
@@ -118,7 +131,8 @@ impl Controller {
     /// One 5 ms tick. Returns a new dict: ``t`` (s), ``q`` (nq,) rad, ``base`` and ``head``
     /// (4, 4) world poses, ``com`` (3,) m, ``zmp`` (2,) m (cart-table ZMP of the CoM motion),
     /// ``phase`` (str), ``steps`` (int), ``filtered`` (6,) the filtered command, ``refused``
-    /// (bool, this command refused).
+    /// (bool, this command refused), ``events`` (list of ``{"kind", "message"}`` dicts: what
+    /// happened this tick, e.g. ``"touchdown"``, ``"step_rejected"``, ``"command_refused"``).
     fn tick<'py>(
         &mut self,
         py: Python<'py>,
@@ -133,7 +147,8 @@ impl Controller {
     /// (T,), ``q`` (T, nq), ``base`` and ``head`` (T, 4, 4), ``com`` (T, 3), ``zmp`` (T, 2),
     /// ``phase`` (T,) int codes into ``phase_names``, ``steps`` (T,), ``refused`` (T,) bool,
     /// and ``footsteps`` (K, 4) the steps executed so far, rows ``[foot, x, y, yaw]`` (foot
-    /// 0 left, 1 right; m, rad), ``planned_footsteps`` likewise. With ``log`` (a path), the
+    /// 0 left, 1 right; m, rad), ``planned_footsteps`` likewise, and ``events``: every event
+    /// of the run as a ``{"tick", "t", "kind", "message"}`` dict. With ``log`` (a path), the
     /// run is also recorded as an MCAP file (see ``read_log``; ``name`` labels it). Releases
     /// the GIL.
     #[pyo3(signature = (commands, log = None, name = "python"))]
@@ -194,6 +209,16 @@ impl Controller {
         let ctl = self.inner.controller();
         d.set_item("footsteps", footsteps(py, ctl.executed_footsteps()))?;
         d.set_item("planned_footsteps", footsteps(py, ctl.planned_footsteps()))?;
+        let all = PyList::empty(py);
+        for (k, s) in states.iter().enumerate() {
+            for e in events(py, &s.events)?.iter() {
+                let e = e.cast_into::<PyDict>()?;
+                e.set_item("tick", k)?;
+                e.set_item("t", s.time)?;
+                all.append(e)?;
+            }
+        }
+        d.set_item("events", all)?;
         Ok(d)
     }
 

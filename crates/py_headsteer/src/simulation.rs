@@ -1,11 +1,11 @@
 //! `Simulation`: the controller driving the Rapier world (the `simulation` crate).
 
-use controller::Command;
+use controller::{Command, Event};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{PyArray1, PyArray2, PyArray3, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 use runlog::{LogError, Logger, RunInfo};
 use sim_rapier::{FallReason, SimError};
 use simulation::{
@@ -47,6 +47,8 @@ impl From<LogError> for RunFailed {
 struct Run {
     traj: Trajectory,
     refused: Vec<bool>,
+    /// (tick index in this run, time, event).
+    events: Vec<(usize, f64, Event)>,
 }
 
 fn run_ticks(
@@ -66,7 +68,11 @@ fn run_ticks(
         None => None,
     };
     let nq = runner.state().q.len();
-    let mut run = Run { traj: Trajectory::with_capacity(nq, t), refused: Vec::with_capacity(t) };
+    let mut run = Run {
+        traj: Trajectory::with_capacity(nq, t),
+        refused: Vec::with_capacity(t),
+        events: Vec::new(),
+    };
     for k in 0..t {
         let mut axes = [0.0; 6];
         axes.copy_from_slice(&flat[k * 6..k * 6 + 6]);
@@ -74,6 +80,7 @@ fn run_ticks(
         let tick = runner.tick(&Command::new(axes))?;
         run.traj.push(&tick);
         run.refused.push(tick.state.refused);
+        run.events.extend(tick.state.events.iter().map(|e| (k, tick.state.time, e.clone())));
         if let Some(l) = logger.as_mut() {
             l.log_tick(&tick)?;
         }
@@ -163,6 +170,16 @@ fn run_dict<'py>(py: Python<'py>, sim: &RsSimulation, run: &Run) -> PyResult<Bou
     d.set_item("fell", fall.is_some())?;
     d.set_item("fall_time", fall.map(|f| f.time))?;
     d.set_item("fall_reason", fall.map(|f| fall_text(&f.reason)))?;
+    let events = PyList::empty(py);
+    for (k, time, e) in &run.events {
+        let item = PyDict::new(py);
+        item.set_item("tick", k)?;
+        item.set_item("t", time)?;
+        item.set_item("kind", e.name())?;
+        item.set_item("message", e.to_string())?;
+        events.append(item)?;
+    }
+    d.set_item("events", events)?;
     Ok(d)
 }
 

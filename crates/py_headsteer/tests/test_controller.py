@@ -50,6 +50,8 @@ def test_bad_commands_are_refused_and_the_robot_stands():
         assert s["refused"]
     assert np.all(np.isfinite(s["q"]))
     assert np.abs(s["com"] - start["com"]).max() < 1e-3
+    assert [e["kind"] for e in s["events"]] == ["command_refused"]
+    assert "outside [-1, 1]" in s["events"][0]["message"]
     with pytest.raises(ValueError, match=r"\(6,\)"):
         ctl.tick(np.zeros(5))
     with pytest.raises(TypeError):
@@ -91,3 +93,14 @@ def test_run_records_a_log_that_read_log_reads_back(tmp_path):
     bad.write_bytes(path.read_bytes()[:1000])
     with pytest.raises(hs.HeadsteerError):
         hs.read_log(str(bad))
+
+
+def test_run_reports_the_touchdowns_the_footsteps_show():
+    out = hs.Controller().run(hs.scenario("turn-on-spot"))
+    downs = [e for e in out["events"] if e["kind"] == "touchdown"]
+    assert len(downs) == len(out["footsteps"]) == out["steps"][-1] > 0
+    # Each touchdown's tick is where the step count goes up (a second route to the same fact).
+    rises = np.flatnonzero(np.diff(np.concatenate([[0], out["steps"]])) > 0)
+    assert [e["tick"] for e in downs] == list(rises)
+    assert all(e["t"] == out["t"][e["tick"]] for e in downs)
+    assert downs[0]["message"].startswith("step 1: ")

@@ -19,7 +19,7 @@
 //! ```
 //! use std::collections::BTreeMap;
 //! use nalgebra::Isometry3;
-//! use sim_rapier::{Scene, SimSettings, Urdf, World, LEFT};
+//! use sim_rapier::{Foot, Scene, SimSettings, Urdf, World};
 //!
 //! let urdf = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/hrp2c/hrp2c.urdf"));
 //! // Half-sitting (rad by joint name; others 0) and the base pose that puts the soles on z = 0.
@@ -38,7 +38,7 @@
 //!     assert!(m.fall.is_none());
 //! }
 //! let m = world.measurement();
-//! assert!(m.feet[LEFT].in_contact && m.cop.is_some());
+//! assert!(m.feet[Foot::Left].in_contact && m.cop.is_some());
 //! let camera = world.link_pose("head_camera")?;
 //! let seen = world.is_visible(&camera, 1.0, 0.8, 5.0, "object")?;
 //! assert!(!seen); // hidden under the table top
@@ -54,7 +54,9 @@ mod settings;
 mod world;
 
 pub use error::SimError;
-pub use measurement::{Fall, FallReason, FootContact, LEFT, Measurement, RIGHT};
+pub use measurement::{Fall, FallReason, FootContact, Measurement};
 pub use scene::{Prop, PropKind, Scene, SceneBuilder};
 pub use settings::{GainRule, Gains, SimSettings, SimSettingsBuilder};
 pub use world::{Urdf, World, look_at};
+/// The feet of [`Measurement::feet`], the project's one foot type.
+pub use zmp_preview::Foot;

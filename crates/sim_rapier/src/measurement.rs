@@ -2,11 +2,6 @@
 
 use nalgebra::{Isometry3, Vector3, Vector6};
 
-/// Index of the left foot in [`Measurement::feet`].
-pub const LEFT: usize = 0;
-/// Index of the right foot in [`Measurement::feet`].
-pub const RIGHT: usize = 1;
-
 /// One foot's contact with the ground, as a 6-axis force sensor and pressure map would give.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FootContact {
@@ -72,7 +67,7 @@ pub struct Measurement {
     /// Base twist `[v; ω]`: linear velocity of the base origin and angular velocity, both in
     /// world axes (wbik's convention), m/s and rad/s.
     pub base_twist: Vector6<f64>,
-    /// Ground contact of each foot, `[LEFT, RIGHT]`.
+    /// Ground contact of each foot, indexed by [`Foot`](crate::Foot) (`feet[Foot::Left]`).
     pub feet: [FootContact; 2],
     /// Centre of pressure of both feet together (world frame, on the ground); `None` with no
     /// foot in contact.

@@ -42,7 +42,7 @@ pub struct World {
     joint_index: HashMap<String, usize>,
     command: Vec<f64>,
     gains: Vec<Gains>,
-    /// Body index of each foot, `[LEFT, RIGHT]`.
+    /// Body index of each foot, `[left, right]` (the order of `zmp_preview::Foot::index`).
     foot_body: [usize; 2],
     ground: ColliderHandle,
     scene: Scene,

@@ -35,7 +35,7 @@ fn two_runs_are_bit_identical() {
     let first = &a[0];
     let last = a.last().unwrap();
     assert!((last.base_pose.translation.vector - first.base_pose.translation.vector).norm() > 0.01);
-    assert!(a.iter().any(|m| !m.feet[sim_rapier::RIGHT].in_contact));
+    assert!(a.iter().any(|m| !m.feet[sim_rapier::Foot::Right].in_contact));
 }
 
 #[test]

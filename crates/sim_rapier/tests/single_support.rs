@@ -4,7 +4,7 @@
 mod common;
 
 use common::{HOLD, LIFT, SETTLE, SHIFT, shift_and_lift, tilt, world};
-use sim_rapier::{LEFT, RIGHT, Scene, SimSettings};
+use sim_rapier::{Foot, Scene, SimSettings};
 
 fn shift_then_lift(settings: SimSettings) {
     let mut w = world(settings.clone(), &Scene::empty());
@@ -25,18 +25,18 @@ fn shift_then_lift(settings: SimSettings) {
         if t > SHIFT + SETTLE / 2.0 && t < SHIFT + SETTLE {
             // Shifted, both feet down: most of the weight on the left foot.
             assert!(
-                m.feet[LEFT].force.z > 0.6 * mg,
+                m.feet[Foot::Left].force.z > 0.6 * mg,
                 "t {t:.3}: left carries {}",
-                m.feet[LEFT].force.z
+                m.feet[Foot::Left].force.z
             );
         }
-        if m.feet[RIGHT].in_contact {
+        if m.feet[Foot::Right].in_contact {
             airborne = 0.0;
         } else {
             airborne += dt;
             longest = longest.max(airborne);
             // Single support: the whole weight on the left foot, its CoP inside the sole.
-            let f = &m.feet[LEFT];
+            let f = &m.feet[Foot::Left];
             assert!(
                 (m.total_normal_force - mg).abs() < 0.05 * mg,
                 "t {t:.3}: {}",

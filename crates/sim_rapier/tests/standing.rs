@@ -5,7 +5,7 @@ mod common;
 
 use common::{tilt, world};
 use nalgebra::Vector3;
-use sim_rapier::{LEFT, RIGHT, Scene, SimSettings};
+use sim_rapier::{Foot, Scene, SimSettings};
 
 const G: f64 = 9.81;
 
@@ -71,16 +71,16 @@ fn stands_for_20_s_with_statics_holding() {
         let cop = m.cop.expect("standing robot has a centre of pressure");
         cop_err = cop_err.max((cop - com).xy().norm());
         // Both feet carry weight, each CoP inside its sole rectangle.
-        for (side, sole) in [(LEFT, "l_sole"), (RIGHT, "r_sole")] {
+        for (side, sole) in [(Foot::Left, "l_sole"), (Foot::Right, "r_sole")] {
             let f = &m.feet[side];
-            assert!(f.in_contact && f.force.z > 0.2 * mg, "k {k}: foot {side} unloaded");
+            assert!(f.in_contact && f.force.z > 0.2 * mg, "k {k}: foot {side:?} unloaded");
             let local = w.link_pose(sole).unwrap().inverse_transform_point(&f.cop.unwrap().into());
             assert!(
                 local.x.abs() < half_length && local.y.abs() < half_width && local.z.abs() < 1e-3
             );
         }
         // The two feet together: horizontal forces cancel (no external force).
-        let total = m.feet[LEFT].force + m.feet[RIGHT].force;
+        let total = m.feet[Foot::Left].force + m.feet[Foot::Right].force;
         assert!(total.xy().norm() < 0.01 * mg, "net horizontal ground force {total:?}");
     }
     mean_force /= settled as f64;
@@ -121,7 +121,7 @@ fn friction_and_cop_balance_a_steady_push() {
         let h = (m.base_pose * nalgebra::Point3::new(0.0, 0.0, 0.16)).z;
         let com = w.com();
         let cop = m.cop.unwrap();
-        f_sum += m.feet[LEFT].force + m.feet[RIGHT].force;
+        f_sum += m.feet[Foot::Left].force + m.feet[Foot::Right].force;
         shift_sum += cop.x - com.x;
         expected_sum += push.x * h / mg;
         n += 1.0;

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 
 use controller::{ControllerError, Fall, Observation, Plant};
 use nalgebra::{Isometry3, Vector2, Vector3};
-use sim_rapier::{LEFT, Measurement, RIGHT, Scene, SimError, SimSettings, Urdf, World};
+use sim_rapier::{Measurement, Scene, SimError, SimSettings, Urdf, World};
 use wbik::{Pose, Robot};
 use zmp_preview::{ConvexPolygon, Foot, FootPose, SupportPhase, support_polygon};
 
@@ -167,7 +167,7 @@ impl RapierPlant {
 
     fn observe(&mut self) -> Result<(), SimulationError> {
         let m = self.world.measurement();
-        let contact = [m.feet[LEFT].in_contact, m.feet[RIGHT].in_contact];
+        let contact = [m.feet[Foot::Left].in_contact, m.feet[Foot::Right].in_contact];
         let cop = m.cop.map(|c| c.xy());
         let o = &mut self.observation;
         for (k, frame) in self.sole_frames.iter().enumerate() {
@@ -193,8 +193,9 @@ impl RapierPlant {
         o.time = m.time;
         o.base = m.base_pose;
         o.com = self.world.com();
-        o.force = [m.feet[LEFT].force, m.feet[RIGHT].force];
-        o.cop_feet = [m.feet[LEFT].cop.map(|c| c.xy()), m.feet[RIGHT].cop.map(|c| c.xy())];
+        o.force = [m.feet[Foot::Left].force, m.feet[Foot::Right].force];
+        o.cop_feet =
+            [m.feet[Foot::Left].cop.map(|c| c.xy()), m.feet[Foot::Right].cop.map(|c| c.xy())];
         o.contact = contact;
         o.support_polygon = poly;
         o.cop = cop;

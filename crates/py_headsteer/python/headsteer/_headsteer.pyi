@@ -228,6 +228,17 @@ class ScenarioError(HeadsteerError): ...
 class SimulationError(HeadsteerError):
     """The Rapier world refused a step (e.g. a non-finite joint command)."""
 
+class TickEvent(TypedDict):
+    """One typed event of the controller: ``kind`` is e.g. ``"touchdown"``, ``"step_planned"``,
+    ``"step_rejected"``, ``"no_safe_step"``, ``"command_refused"``, ``"failed"``."""
+
+    kind: str
+    message: str  # one line for a person
+
+class RunEvent(TickEvent):
+    tick: int  # index of the tick in this run
+    t: float  # s
+
 class TickState(TypedDict):
     t: float
     q: F64
@@ -239,6 +250,7 @@ class TickState(TypedDict):
     steps: int
     filtered: F64
     refused: bool
+    events: list[TickEvent]  # what happened this tick (usually nothing)
 
 class RunResult(TypedDict):
     t: F64
@@ -253,6 +265,7 @@ class RunResult(TypedDict):
     refused: npt.NDArray[np.bool_]
     footsteps: F64
     planned_footsteps: F64
+    events: list[RunEvent]
 
 class Controller:
     """The paper's controller: filter, stepper, head rate control, strict IK, preview walking."""
@@ -295,6 +308,7 @@ class SimRun(TypedDict):
     fell: bool  # the first fall, in this run or an earlier one
     fall_time: float | None  # s
     fall_reason: str | None
+    events: list[RunEvent]  # every controller event of the run, in order
 
 class Simulation:
     """The controller in the loop with a Rapier multibody humanoid built from the same URDF.
