@@ -10,15 +10,15 @@ use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::dynamics::{
-    GenericJointBuilder, JointAxesMask, JointAxis, MotorModel, MultibodyIndex, RigidBodyBuilder,
-    RigidBodyHandle,
+    GenericJointBuilder, ImpulseJointHandle, JointAxesMask, JointAxis, MotorModel, MultibodyIndex,
+    RigidBodyBuilder, RigidBodyHandle,
 };
-use rapier3d::geometry::ColliderBuilder;
+use rapier3d::geometry::{ColliderBuilder, Group, InteractionGroups, InteractionTestMode};
 use rapier3d::math::Matrix as Mat3f;
 use rapier3d::pipeline::PhysicsWorld;
 use rapier3d::prelude::MassProperties;
 
-use crate::convert::{to_na, to_pose, to_vec};
+use crate::convert::{to_iso, to_na, to_pose, to_vec};
 use crate::error::SimError;
 use crate::settings::{Gains, SimSettings};
 
@@ -392,20 +392,62 @@ fn body_mass(
     Ok(BodyDesc { mass, com, inertia })
 }
 
+/// How a movable joint exists in the world.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum JointHandle {
+    /// A joint of a multibody: the multibody, the link it moves and the index of its degree
+    /// of freedom in the multibody's generalised velocity.
+    Multibody { multibody: MultibodyIndex, link: usize, dof: usize },
+    /// A split joint ([`SimSettings::split_joints`]): an impulse joint between the last link
+    /// of one multibody and the root of another.
+    Impulse(ImpulseJointHandle),
+}
+
 /// The robot as built in a world.
 #[derive(Debug, Clone)]
 pub(crate) struct RobotHandles {
-    pub multibody: MultibodyIndex,
+    /// The multibodies, the one holding the root (the floating base) first.
+    pub multibodies: Vec<MultibodyIndex>,
     pub bodies: Vec<RigidBodyHandle>,
-    /// Per joint (world order): multibody link id and index of its dof in the generalised
-    /// velocity.
-    pub joint_link: Vec<usize>,
-    pub joint_dof: Vec<usize>,
+    /// Per joint, world order.
+    pub joints: Vec<JointHandle>,
+}
+
+/// Robot colliders are in this group and collide with everything but it: no self-collision,
+/// also between the robot's separate multibodies (non-adjacent humanoid links in contact make
+/// the solver blow up, STACK.md); the ground and props keep Rapier's default groups.
+fn robot_groups() -> InteractionGroups {
+    InteractionGroups::new(Group::GROUP_1, Group::ALL - Group::GROUP_1, InteractionTestMode::And)
+}
+
+/// The motion of joint `jd` at coordinate `q`, in its frame (Rapier's convention: the child's
+/// joint frame is the parent's joint frame moved by this).
+fn joint_motion(jd: &JointDesc, q: f64) -> Isometry3<f64> {
+    if jd.axis == JointAxis::LinX {
+        Isometry3::translation(q, 0.0, 0.0)
+    } else {
+        Isometry3::rotation(Vector3::x() * q)
+    }
 }
 
 impl RobotDesc {
+    /// Pose of every body with the joints at `q` (world order) and the root at `base`.
+    pub fn body_poses(&self, q: &[f64], base: &Isometry3<f64>) -> Vec<Isometry3<f64>> {
+        let mut body_pose = vec![*base; self.bodies.len()];
+        for &j in &self.build_order {
+            let jd = &self.joints[j];
+            body_pose[jd.child_body] = body_pose[jd.parent_body]
+                * jd.frame1
+                * joint_motion(jd, q[j])
+                * jd.frame2.inverse();
+        }
+        body_pose
+    }
+
     /// Puts the robot in `world`: joints at `q` (world order, checked by the caller), base at
-    /// `base`, motors holding `q` with the settings' gains.
+    /// `base`, motors holding `q` with the settings' gains, limits as [`limit_active`] says
+    /// for a robot at rest. The joints named in `settings.split_joints` become impulse joints
+    /// between separate multibodies.
     pub fn build(
         &self,
         world: &mut PhysicsWorld,
@@ -414,12 +456,19 @@ impl RobotDesc {
         base: &Isometry3<f64>,
     ) -> Result<RobotHandles, SimError> {
         let internal = |m: &str| SimError::Urdf(format!("Rapier refused the robot: {m}"));
-        // Zero-configuration poses for the bodies (forward kinematics places them below).
-        let mut body_pose = vec![*base; self.bodies.len()];
-        for &j in &self.build_order {
-            let jd = &self.joints[j];
-            body_pose[jd.child_body] = body_pose[jd.parent_body] * jd.frame1 * jd.frame2.inverse();
+        let split: Vec<bool> =
+            self.joints.iter().map(|jd| settings.split_joints.contains(&jd.name)).collect();
+        for (jd, _) in self.joints.iter().zip(&split).filter(|(_, s)| **s) {
+            if jd.axis != JointAxis::AngX {
+                return Err(SimError::Settings(format!(
+                    "split joint '{}' must be revolute or continuous",
+                    jd.name
+                )));
+            }
         }
+        // Every body where the initial configuration puts it: the root of a split-off
+        // multibody takes its pose from its rigid body.
+        let body_pose = self.body_poses(q, base);
         let mut handles = Vec::with_capacity(self.bodies.len());
         for (b, pose) in self.bodies.iter().zip(&body_pose) {
             let i = b.inertia;
@@ -455,11 +504,13 @@ impl RobotDesc {
                 .density(0.0)
                 .friction(settings.friction as f32)
                 .restitution(0.0)
+                .collision_groups(robot_groups())
                 .user_data(TAG_LINK | s.link as u128)
                 .build();
             let body = handles[self.link_body[s.link]];
             world.colliders.insert_with_parent(collider, body, &mut world.bodies);
         }
+        let mut impulse = vec![None; self.joints.len()];
         for &j in &self.build_order {
             let jd = &self.joints[j];
             let g = settings.gains_for(&jd.name);
@@ -475,47 +526,84 @@ impl RobotDesc {
             .motor_position(jd.axis, q[j] as f32, g.stiffness as f32, g.damping as f32)
             .motor_max_force(jd.axis, motor_force_bound(g, jd.effort));
             if let Some([lo, hi]) = jd.limits {
-                b = b.limits(jd.axis, [lo as f32, hi as f32]);
+                if limit_active([lo, hi], q[j], 0.0, settings.limit_margin) {
+                    b = b.limits(jd.axis, [lo as f32, hi as f32]);
+                }
             }
-            world
-                .multibody_joints
-                .insert(handles[jd.parent_body], handles[jd.child_body], b.build(), true)
-                .ok_or_else(|| internal(&format!("joint '{}'", jd.name)))?;
+            let (p, c) = (handles[jd.parent_body], handles[jd.child_body]);
+            if split[j] {
+                impulse[j] = Some(world.impulse_joints.insert(p, c, b.build(), true));
+            } else {
+                world
+                    .multibody_joints
+                    .insert(p, c, b.build(), true)
+                    .ok_or_else(|| internal(&format!("joint '{}'", jd.name)))?;
+            }
         }
 
-        let link_of = |h: RigidBodyHandle| world.multibody_joints.rigid_body_link(h).copied();
-        let root_link = link_of(handles[0]).ok_or_else(|| internal("no multibody"))?;
-        let mut joint_link = Vec::with_capacity(self.joints.len());
-        for jd in &self.joints {
-            let l = link_of(handles[jd.child_body]).ok_or_else(|| internal(&jd.name))?;
-            joint_link.push(l.id);
+        // The multibodies in body order (the root's first), each once.
+        let mut multibodies: Vec<MultibodyIndex> = Vec::new();
+        for &h in &handles {
+            if let Some(l) = world.multibody_joints.rigid_body_link(h) {
+                if !multibodies.contains(&l.multibody) {
+                    multibodies.push(l.multibody);
+                }
+            }
         }
-        let mb = world
-            .multibody_joints
-            .get_multibody_mut(root_link.multibody)
-            .ok_or_else(|| internal("no multibody"))?;
-        // Self-collisions off: joint-level `contacts_enabled(false)` only covers parent–child
-        // pairs, and non-adjacent links of a humanoid in contact blow the solver up (STACK.md).
-        mb.set_self_contacts_enabled(false);
-        let mut joint_dof = Vec::with_capacity(self.joints.len());
+        for &mb_index in &multibodies {
+            let mb = world
+                .multibody_joints
+                .get_multibody_mut(mb_index)
+                .ok_or_else(|| internal("no multibody"))?;
+            // Self-collisions off (the collision groups already filter them; this also keeps
+            // Rapier from testing the pairs).
+            mb.set_self_contacts_enabled(false);
+            // Viscous damping from the URDF only: Rapier's default (0.1 on every angular
+            // dof, a free root's included) would be a drag that no real robot has.
+            mb.damping_mut().fill(0.0);
+        }
+        let mut joints = Vec::with_capacity(self.joints.len());
         for (j, jd) in self.joints.iter().enumerate() {
-            let link = mb.link_mut(joint_link[j]).ok_or_else(|| internal(&jd.name))?;
+            if let Some(h) = impulse[j] {
+                joints.push(JointHandle::Impulse(h));
+                continue;
+            }
+            let l = *world
+                .multibody_joints
+                .rigid_body_link(handles[jd.child_body])
+                .ok_or_else(|| internal(&jd.name))?;
+            let mb = world
+                .multibody_joints
+                .get_multibody_mut(l.multibody)
+                .ok_or_else(|| internal("no multibody"))?;
+            let link = mb.link_mut(l.id).ok_or_else(|| internal(&jd.name))?;
             let dof = link.assembly_id();
             // Coordinates start at 0; this sets q exactly.
             link.joint.apply_displacement(&[q[j] as f32]);
-            joint_dof.push(dof);
+            mb.damping_mut()[dof] = jd.damping as f32;
+            mb.frictions_mut()[dof] = jd.friction as f32;
+            joints.push(JointHandle::Multibody { multibody: l.multibody, link: l.id, dof });
         }
-        // Viscous damping from the URDF only: Rapier's default (0.1 on every angular dof,
-        // the free base's included) would be a drag that no real robot has.
-        mb.damping_mut().fill(0.0);
-        for (j, jd) in self.joints.iter().enumerate() {
-            mb.damping_mut()[joint_dof[j]] = jd.damping as f32;
-            mb.frictions_mut()[joint_dof[j]] = jd.friction as f32;
+        for &mb_index in &multibodies {
+            if let Some(mb) = world.multibody_joints.get_multibody_mut(mb_index) {
+                mb.forward_kinematics(&world.bodies, true);
+                mb.update_rigid_bodies(&mut world.bodies, true);
+            }
         }
-        mb.forward_kinematics(&world.bodies, true);
-        mb.update_rigid_bodies(&mut world.bodies, true);
-        Ok(RobotHandles { multibody: root_link.multibody, bodies: handles, joint_link, joint_dof })
+        if multibodies.is_empty() {
+            return Err(internal("no multibody"));
+        }
+        Ok(RobotHandles { multibodies, bodies: handles, joints })
     }
+}
+
+/// Whether a joint at `q` moving at `qdot` (per s) needs its limit constraint in the next
+/// control period of `period` s: within `margin` of a limit plus twice the distance it
+/// would travel. Farther away Rapier's limit constraint has zero impulse bounds, so leaving
+/// it out changes nothing but the cost.
+pub(crate) fn limit_active(limits: [f64; 2], q: f64, travel: f64, margin: f64) -> bool {
+    let reach = margin + 2.0 * travel.abs();
+    q - limits[0] <= reach || limits[1] - q <= reach
 }
 
 /// The motor's force bound: the effort limit, or 0 for a limp joint. (Rapier reads zero gains
@@ -535,4 +623,25 @@ pub(crate) fn com(world: &PhysicsWorld, bodies: &[RigidBodyHandle]) -> (f64, Vec
         c += to_na(rb.center_of_mass()) * mi;
     }
     (m, c / m)
+}
+
+/// Inertia of `bodies` about the point `c`, world axes (parallel-axis theorem).
+pub(crate) fn inertia_about(
+    world: &PhysicsWorld,
+    bodies: &[RigidBodyHandle],
+    c: &Vector3<f64>,
+) -> Matrix3<f64> {
+    let mut total = Matrix3::zeros();
+    for &h in bodies {
+        let rb = &world.bodies[h];
+        let mp = &rb.mass_properties().local_mprops;
+        let local = mp.reconstruct_inertia_matrix();
+        let local = Matrix3::from_fn(|r, k| f64::from(local.col(k)[r]));
+        let rot = to_iso(rb.position()).rotation.to_rotation_matrix();
+        let d = to_na(rb.center_of_mass()) - c;
+        let m = f64::from(rb.mass());
+        total += rot * local * rot.transpose()
+            + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m;
+    }
+    total
 }

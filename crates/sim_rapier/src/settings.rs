@@ -82,6 +82,19 @@ pub struct SimSettings {
     pub feet: [String; 2],
     /// A foot is in contact when its normal force exceeds this, N.
     pub contact_force_threshold: f64,
+    /// Joints at which the robot is cut into several multibodies: the subtree below each is
+    /// its own multibody, hung from its parent by this joint as an impulse joint (same axis,
+    /// limits and motor). A multibody's cost grows with its degrees of freedom squared, so a
+    /// light limb on its own is much cheaper. Revolute or continuous joints only; names the
+    /// URDF does not have are skipped (like gain rules that match nothing).
+    pub split_joints: Vec<String>,
+    /// Rapier's `num_internal_pgs_iterations`: constraint-solver iterations per sub-step.
+    pub pgs_iterations: usize,
+    /// A joint's limit constraint is handed to Rapier only while the joint is within this
+    /// distance of the limit (rad, or m for prismatic joints) plus twice what it moved in the
+    /// last control period; farther away the constraint could only have a zero impulse and
+    /// costs a mass-matrix solve per sub-step for nothing. `f64::INFINITY`: always.
+    pub limit_margin: f64,
 }
 
 /// The built-in robot's PD gains: legs, torso and head, arms (STACK.md, measured).
@@ -102,7 +115,7 @@ impl Default for SimSettings {
         SimSettings {
             dt: 0.005,
             substeps: 1,
-            solver_iterations: 5,
+            solver_iterations: 3,
             gain_rules: default_gain_rules(),
             default_gains: Gains::new(1000.0, 30.0),
             friction: 0.9,
@@ -112,6 +125,9 @@ impl Default for SimSettings {
             fall_tilt: std::f64::consts::FRAC_PI_4,
             feet: ["LLEG_LINK5".into(), "RLEG_LINK5".into()],
             contact_force_threshold: 5.0,
+            split_joints: vec!["RARM_JOINT0".into(), "LARM_JOINT0".into()],
+            pgs_iterations: 8,
+            limit_margin: 0.1,
         }
     }
 }
@@ -182,6 +198,12 @@ impl SimSettings {
         if !self.fall_base_height.is_finite() {
             return bad("fall_base_height must be finite".into());
         }
+        if !(1..=100).contains(&self.pgs_iterations) {
+            return bad(format!("pgs_iterations = {} must be in 1..=100", self.pgs_iterations));
+        }
+        if self.limit_margin.is_nan() || self.limit_margin < 0.0 {
+            return bad(format!("limit_margin = {} must be >= 0", self.limit_margin));
+        }
         if self.feet[0] == self.feet[1] {
             return bad(format!("the two feet are the same link '{}'", self.feet[0]));
         }
@@ -191,8 +213,9 @@ impl SimSettings {
     /// Reads the optional `[simulation]` section of a robot config (TOML text) over the
     /// defaults. Keys: `dt`, `substeps`, `solver_iterations`, `friction`,
     /// `contact_frequency`, `contact_damping_ratio`, `fall_base_height`, `fall_tilt_deg`,
-    /// `left_foot`, `right_foot`, `contact_force_threshold`, `default_gains = { k, d }` and
-    /// `gains = [{ prefix, k, d }, ..]` (which replaces the default rules). Other sections are
+    /// `left_foot`, `right_foot`, `contact_force_threshold`, `default_gains = { k, d }`,
+    /// `gains = [{ prefix, k, d }, ..]` (which replaces the default rules), `split_joints`,
+    /// `pgs_iterations` and `limit_margin`. Other sections are
     /// ignored; unknown keys in `[simulation]` are errors.
     pub fn from_toml_str(text: &str) -> Result<SimSettings, SimError> {
         #[derive(Deserialize)]
@@ -228,6 +251,9 @@ impl SimSettings {
             contact_force_threshold: Option<f64>,
             default_gains: Option<TomlGains>,
             gains: Option<Vec<TomlRule>>,
+            split_joints: Option<Vec<String>>,
+            pgs_iterations: Option<usize>,
+            limit_margin: Option<f64>,
         }
         let file: File =
             toml::from_str(text).map_err(|e| SimError::Settings(format!("config TOML: {e}")))?;
@@ -246,7 +272,10 @@ impl SimSettings {
             contact_frequency,
             contact_damping_ratio,
             fall_base_height,
-            contact_force_threshold
+            contact_force_threshold,
+            split_joints,
+            pgs_iterations,
+            limit_margin
         );
         if let Some(v) = sec.fall_tilt_deg {
             s.fall_tilt = v.to_radians();
@@ -342,6 +371,22 @@ impl SimSettingsBuilder {
     /// Normal force above which a foot is in contact, N.
     pub fn contact_force_threshold(mut self, force: f64) -> Self {
         self.settings.contact_force_threshold = force;
+        self
+    }
+    /// The joints at which the robot is cut into separate multibodies.
+    pub fn split_joints(mut self, joints: &[&str]) -> Self {
+        self.settings.split_joints = joints.iter().map(|j| j.to_string()).collect();
+        self
+    }
+    /// Constraint-solver iterations per sub-step.
+    pub fn pgs_iterations(mut self, iterations: usize) -> Self {
+        self.settings.pgs_iterations = iterations;
+        self
+    }
+    /// Distance from a joint limit within which its constraint is active (`f64::INFINITY`:
+    /// always).
+    pub fn limit_margin(mut self, margin: f64) -> Self {
+        self.settings.limit_margin = margin;
         self
     }
     /// The validated settings.

@@ -3,8 +3,8 @@
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
-use nalgebra::{Isometry3, Point3, Vector3, Vector6};
-use rapier3d::dynamics::{IntegrationParameters, JointAxis, SpringCoefficients};
+use nalgebra::{Isometry3, Matrix3, Point3, Vector3, Vector6};
+use rapier3d::dynamics::{IntegrationParameters, JointAxesMask, JointAxis, SpringCoefficients};
 use rapier3d::geometry::{ColliderBuilder, ColliderHandle, Ray};
 use rapier3d::math::Vector;
 use rapier3d::pipeline::{PhysicsWorld, QueryFilter};
@@ -14,7 +14,7 @@ use rapier3d::utils::OrthonormalBasis;
 use crate::convert::{to_iso, to_na, to_pose, to_vec};
 use crate::error::SimError;
 use crate::measurement::{Fall, FallReason, FootContact, Measurement};
-use crate::robot::{self, RobotDesc, RobotHandles, TAG_GROUND, TAG_LINK, TAG_PROP};
+use crate::robot::{self, JointHandle, RobotDesc, RobotHandles, TAG_GROUND, TAG_LINK, TAG_PROP};
 use crate::scene::Scene;
 use crate::settings::{Gains, SimSettings};
 
@@ -305,6 +305,23 @@ impl World {
         robot::com(&self.physics, &self.robot.bodies).1
     }
 
+    /// Rotational inertia of the whole robot about its centre of mass, world axes, kg·m²
+    /// (ground truth from Rapier's bodies).
+    pub fn inertia_about_com(&self) -> Matrix3<f64> {
+        robot::inertia_about(&self.physics, &self.robot.bodies, &self.com())
+    }
+
+    /// The degrees of freedom of each of the robot's multibodies, the one carrying the
+    /// floating base first (hrp2c with its arms split off: 22, 12, 12).
+    pub fn multibody_dofs(&self) -> Vec<usize> {
+        self.robot
+            .multibodies
+            .iter()
+            .filter_map(|&i| self.physics.multibody_joints.get_multibody(i))
+            .map(|mb| mb.ndofs())
+            .collect()
+    }
+
     /// Pose of link `name` (any URDF link, fixed ones included), world frame.
     pub fn link_pose(&self, name: &str) -> Result<Isometry3<f64>, SimError> {
         let i = self
@@ -377,22 +394,44 @@ impl World {
         Ok(false)
     }
 
+    /// The motors' targets and gains for the next control period, and which joint limits
+    /// Rapier needs to see in it (from the last measured joint positions and velocities).
     fn apply_motor_targets(&mut self) {
-        let Some(mb) = self.physics.multibody_joints.get_multibody_mut(self.robot.multibody) else {
-            return;
-        };
+        let period = self.settings.control_period();
+        let sub_dt = self.settings.dt / self.settings.solver_iterations as f64;
+        let margin = self.settings.limit_margin;
         for (j, jd) in self.desc.joints.iter().enumerate() {
-            if let Some(link) = mb.link_mut(self.robot.joint_link[j]) {
-                let g = self.gains[j];
-                link.joint
-                    .data
-                    .set_motor_position(
-                        jd.axis,
-                        self.command[j] as f32,
-                        g.stiffness as f32,
-                        g.damping as f32,
-                    )
-                    .set_motor_max_force(jd.axis, robot::motor_force_bound(g, jd.effort));
+            let g = self.gains[j];
+            let target = self.motor_target(j);
+            let limits = jd.limits.filter(|&l| {
+                let (q, qd) = (self.measurement.q[j], self.measurement.qdot[j]);
+                robot::limit_active(l, q, qd * period, margin)
+            });
+            let data = match self.robot.joints[j] {
+                JointHandle::Multibody { multibody, link, .. } => self
+                    .physics
+                    .multibody_joints
+                    .get_multibody_mut(multibody)
+                    .and_then(|mb| mb.link_mut(link))
+                    .map(|l| &mut l.joint.data),
+                JointHandle::Impulse(h) => {
+                    self.physics.impulse_joints.get_mut(h, false).map(|ij| &mut ij.data)
+                }
+            };
+            let Some(data) = data else { continue };
+            let (k, d) = match self.robot.joints[j] {
+                JointHandle::Multibody { .. } => (g.stiffness, g.damping),
+                JointHandle::Impulse(_) => {
+                    impulse_motor_gains(g, self.measurement.q[j], target, sub_dt)
+                }
+            };
+            data.set_motor_position(jd.axis, target as f32, k as f32, d as f32)
+                .set_motor_max_force(jd.axis, robot::motor_force_bound(g, jd.effort));
+            match limits {
+                Some([lo, hi]) => {
+                    data.set_limits(jd.axis, [lo as f32, hi as f32]);
+                }
+                None => data.limit_axes.remove(JointAxesMask::from(jd.axis)),
             }
         }
     }
@@ -445,24 +484,56 @@ impl World {
         ((ud & TAG_MASK) == TAG_LINK).then_some((ud & !TAG_MASK) as usize)
     }
 
-    /// Fills the measurement from the state after the last physics step.
-    fn measure(&mut self) {
-        let m = &mut self.measurement;
-        m.time = self.steps as f64 * self.settings.dt;
-        if let Some(mb) = self.physics.multibody_joints.get_multibody(self.robot.multibody) {
-            let v = mb.generalized_velocity();
-            for (j, jd) in self.desc.joints.iter().enumerate() {
-                let Some(link) = mb.link(self.robot.joint_link[j]) else { continue };
+    /// The position motor `j` tracks: the command, held within the joint's limits as a servo
+    /// controller would (a target beyond a limit would only press the joint into it at full
+    /// effort).
+    fn motor_target(&self, j: usize) -> f64 {
+        match self.desc.joints[j].limits {
+            Some([lo, hi]) => self.command[j].clamp(lo, hi),
+            None => self.command[j],
+        }
+    }
+
+    /// Position and velocity of joint `j` (rad and rad/s, or m and m/s).
+    fn joint_state(&self, j: usize) -> Option<(f64, f64)> {
+        let jd = &self.desc.joints[j];
+        match self.robot.joints[j] {
+            JointHandle::Multibody { multibody, link, dof } => {
+                let mb = self.physics.multibody_joints.get_multibody(multibody)?;
                 let coord = if jd.axis == JointAxis::LinX { 0 } else { 3 };
-                let q = f64::from(link.joint.coords()[coord]);
-                let qd = f64::from(v[self.robot.joint_dof[j]]);
-                let g = self.gains[j];
-                let tau = g.stiffness * (self.command[j] - q) - g.damping * qd;
-                m.q[j] = q;
-                m.qdot[j] = qd;
-                m.tau[j] = tau.clamp(-jd.effort, jd.effort);
+                let q = f64::from(mb.link(link)?.joint.coords()[coord]);
+                Some((q, f64::from(mb.generalized_velocity()[dof])))
+            }
+            JointHandle::Impulse(_) => {
+                // From the two bodies' poses: the child's joint frame in the parent's is the
+                // joint's motion, a turn about x (split joints are revolute).
+                let b1 = &self.physics.bodies[self.robot.bodies[jd.parent_body]];
+                let b2 = &self.physics.bodies[self.robot.bodies[jd.child_body]];
+                let f1 = to_iso(b1.position()) * jd.frame1;
+                let f2 = to_iso(b2.position()) * jd.frame2;
+                let r = (f1.inverse() * f2).rotation.into_inner();
+                let (w, x) = if r.w < 0.0 { (-r.w, -r.i) } else { (r.w, r.i) };
+                let q = 2.0 * x.atan2(w);
+                let axis = f1.rotation * Vector3::x();
+                let qd = axis.dot(&(to_na(b2.angvel()) - to_na(b1.angvel())));
+                Some((q, qd))
             }
         }
+    }
+
+    /// Fills the measurement from the state after the last physics step.
+    fn measure(&mut self) {
+        self.measurement.time = self.steps as f64 * self.settings.dt;
+        for j in 0..self.desc.joints.len() {
+            let Some((q, qd)) = self.joint_state(j) else { continue };
+            let (g, effort) = (self.gains[j], self.desc.joints[j].effort);
+            let tau = g.stiffness * (self.motor_target(j) - q) - g.damping * qd;
+            let m = &mut self.measurement;
+            m.q[j] = q;
+            m.qdot[j] = qd;
+            m.tau[j] = tau.clamp(-effort, effort);
+        }
+        let m = &mut self.measurement;
         let root = &self.physics.bodies[self.robot.bodies[0]];
         m.base_pose = to_iso(root.position());
         let w = to_na(root.angvel());
@@ -535,6 +606,30 @@ impl World {
     }
 }
 
+/// The stiffness and damping to give Rapier for an impulse-joint (split) revolute motor so
+/// that it acts like the multibody motor with gains `g`: torque k·(target − q) − d·q̇.
+///
+/// Rapier's impulse-joint angular motor measures its position error as sin(q/2) −
+/// sin(target/2), about half the angle error, where the multibody motor uses the angle
+/// difference. Scaling the stiffness by the secant ratio r = (q − target) / (sin(q/2) −
+/// sin(target/2)) (2 for small angles) restores the torque at the period's start; the implicit
+/// damping Rapier adds (dt·k per sub-step `dt`) is kept the multibody motor's by taking
+/// dt·k·(r − 1) off the damping.
+fn impulse_motor_gains(g: Gains, q: f64, target: f64, dt: f64) -> (f64, f64) {
+    let (sq, st) = ((q / 2.0).sin(), (target / 2.0).sin());
+    let r = if (sq - st).abs() > 1e-9 {
+        (q - target) / (sq - st)
+    } else {
+        2.0 / (0.5 * (q + target) / 2.0).cos()
+    };
+    // Near a half turn the ratio grows without bound; the robots' split joints stay far
+    // from it (hrp2c's shoulders hang near 15°).
+    let r = if r.is_finite() { r.clamp(2.0, 20.0) } else { 2.0 };
+    let k = g.stiffness * r;
+    let d = (g.damping - dt * g.stiffness * (r - 1.0)).max(0.0);
+    (k, d)
+}
+
 /// Rapier's integration parameters for the settings (STACK.md, measured on a standing
 /// humanoid): stiff contacts, friction in the bias pass, contact recycling.
 fn integration_parameters(s: &SimSettings) -> IntegrationParameters {
@@ -543,6 +638,7 @@ fn integration_parameters(s: &SimSettings) -> IntegrationParameters {
     IntegrationParameters {
         dt: s.dt as f32,
         num_solver_iterations: s.solver_iterations,
+        num_internal_pgs_iterations: s.pgs_iterations,
         // Without friction in the bias pass the feet creep ~1.5 mm/s.
         friction_in_bias_pass: true,
         // The default (30–60 Hz) softness lets the robot tip over in single support.

@@ -50,6 +50,29 @@ fn the_tiny_robot_builds_and_steps() {
 }
 
 #[test]
+fn the_tiny_robot_splits_at_a_revolute_joint_only() {
+    let base = Isometry3::translation(0.0, 0.0, 0.4);
+    let make = |split: &[&str]| {
+        let s = SimSettings::builder().feet("lf", "rf").split_joints(split).build().unwrap();
+        World::new(Urdf::Text(&tiny("", "")), s, &BTreeMap::new(), &base, &Scene::empty())
+    };
+    // Split at the left foot's joint: the foot is a lone body hung from the base's multibody.
+    let mut w = make(&["lj"]).unwrap();
+    assert_eq!(w.multibody_dofs(), vec![7]);
+    for _ in 0..10 {
+        w.step(&[0.3, 0.0]).unwrap();
+    }
+    assert!(w.measurement().q[0] > 0.0 && w.measurement().q.iter().all(|v| v.is_finite()));
+    // A prismatic joint cannot be split.
+    let slide = r#"<joint name="s" type="prismatic"><parent link="base"/><child link="x"/>
+        <axis xyz="0 0 1"/><limit lower="-0.1" upper="0.1" effort="10" velocity="1"/></joint>"#;
+    let x = r#"<link name="x"><inertial><mass value="0.1"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial></link>"#;
+    let s = SimSettings::builder().feet("lf", "rf").split_joints(&["s"]).build().unwrap();
+    let r = World::new(Urdf::Text(&tiny(slide, x)), s, &BTreeMap::new(), &base, &Scene::empty());
+    assert!(matches!(r, Err(SimError::Settings(_))), "{r:?}");
+}
+
+#[test]
 fn bad_urdfs_are_refused() {
     let mimic = r#"<joint name="m" type="revolute"><parent link="base"/><child link="x"/>
         <mimic joint="lj"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#;
@@ -251,6 +274,9 @@ fn bad_settings_are_refused() {
         b().fall_base_height(f64::NAN).build(),
         b().feet("A", "A").build(),
         b().contact_force_threshold(-1.0).build(),
+        b().pgs_iterations(0).build(),
+        b().limit_margin(-0.1).build(),
+        b().limit_margin(f64::NAN).build(),
     ];
     for (i, r) in bad.iter().enumerate() {
         assert!(matches!(r, Err(SimError::Settings(_))), "case {i}: {r:?}");

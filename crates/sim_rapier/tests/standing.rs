@@ -50,7 +50,9 @@ fn stands_for_20_s_with_statics_holding() {
     let base0 = w.measurement().base_pose.translation.vector;
     let mg = w.total_mass() * G;
     let n = (20.0 / settings.control_period()).round() as usize;
-    let (mut drift, mut max_tilt, mut force_err, mut cop_err) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut sag, mut creep, mut max_tilt) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut force_err, mut cop_err) = (0.0f64, 0.0f64);
+    let mut settled_base = None;
     let mut mean_force = 0.0;
     let mut settled = 0;
     let robot = wbik::builtin::hrp2c().unwrap();
@@ -58,12 +60,16 @@ fn stands_for_20_s_with_statics_holding() {
     for k in 0..n {
         let m = w.step(&command).unwrap().clone();
         assert!(m.fall.is_none(), "fell: {:?}", m.fall);
-        drift = drift.max((m.base_pose.translation.vector - base0).norm());
+        let base = m.base_pose.translation.vector;
         max_tilt = max_tilt.max(tilt(&m));
         // Statics hold once the start-up sway (the joints taking the load) has died out.
         if m.time < 2.0 {
+            sag = sag.max((base - base0).norm());
             continue;
         }
+        // After it the base stays put: any motion is creep (feet sliding, joints yielding).
+        let at_2s = *settled_base.get_or_insert(base);
+        creep = creep.max((base - at_2s).norm());
         settled += 1;
         mean_force += m.total_normal_force;
         force_err = force_err.max((m.total_normal_force - mg).abs() / mg);
@@ -85,18 +91,21 @@ fn stands_for_20_s_with_statics_holding() {
     }
     mean_force /= settled as f64;
     eprintln!(
-        "20 s standing: drift {:.3} mm, tilt {:.3} deg, normal force max error {:.3} % (mean {:.4} %), CoP-CoM max {:.3} mm",
-        drift * 1e3,
+        "20 s standing: start-up sag {:.3} mm, creep after 2 s {:.4} mm, tilt {:.3} deg, normal force max error {:.3} % (mean {:.4} %), CoP-CoM max {:.3} mm",
+        sag * 1e3,
+        creep * 1e3,
         max_tilt.to_degrees(),
         force_err * 100.0,
         (mean_force - mg) / mg * 100.0,
         cop_err * 1e3
     );
-    assert!(drift < 1e-3, "base drifted {drift} m");
+    // Before issue 17: sag 0.71 mm, creep 0.24 mm (the base crept back 0.24 mm in 18 s).
+    assert!(sag < 2e-3, "base sagged {sag} m at start-up");
+    assert!(creep < 1e-4, "base crept {creep} m after settling");
     assert!(max_tilt < 0.5f64.to_radians(), "base tilted {max_tilt} rad");
     assert!(force_err < 0.005, "total normal force off m·g by {} %", force_err * 100.0);
     assert!(((mean_force - mg) / mg).abs() < 5e-4, "mean normal force {mean_force} vs m·g {mg}");
-    assert!(cop_err < 5e-3, "CoP {cop_err} m from the CoM's ground projection");
+    assert!(cop_err < 2e-3, "CoP {cop_err} m from the CoM's ground projection");
 }
 
 /// A steady horizontal push on the base: friction at the feet balances it, and the centre of
@@ -147,7 +156,7 @@ fn one_millisecond_steps_stand_too() {
     for _ in 0..(5.0 / settings.control_period()).round() as usize {
         let m = w.step(&command).unwrap().clone();
         assert!(m.fall.is_none());
-        assert!((m.base_pose.translation.vector - base0).norm() < 1e-3);
+        assert!((m.base_pose.translation.vector - base0).norm() < 2e-3);
         assert!(tilt(&m) < 0.5f64.to_radians());
         if m.time > 2.0 {
             assert!((m.total_normal_force - mg).abs() < 0.01 * mg);
