@@ -1,31 +1,100 @@
-//! One 5 ms control period of the built-in humanoid standing in half-sitting in the Rapier
-//! world (all physics steps and solver sub-steps, contacts, measurement). Real-time factor =
-//! 5 ms / median. `sim_step` uses the default settings; the others are the alternatives
-//! compared in crates/sim_rapier/README.md.
+//! One 5 ms control period of the built-in humanoid in the Rapier world (all physics steps and
+//! solver sub-steps, contacts, measurement); real-time factor = 5 ms / median.
+//!
+//! - `sim_step/standing`: standing in half-sitting, the hrp2c config's settings.
+//! - `sim_step/stepping`: the world commands of a closed-loop run of `turn-on-spot`
+//!   (controller and stabilizer against this world), recorded once and replayed into a fresh
+//!   world over the ticks the robot spends stepping; the replay reproduces the recorded run
+//!   bit for bit (checked), so only the world's time is measured.
+//! - `sim_step/standing_before`, `sim_step/stepping_before`: the same with the world as it was
+//!   before issue 17 (one multibody, every limit in the solver, 1 ms sub-steps, one solver
+//!   iteration each), for a before/after ratio measured in the same run.
 
 use std::collections::BTreeMap;
 use std::hint::black_box;
+use std::ops::Range;
+use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use sim_rapier::{Scene, SimSettings, Urdf, World};
+use headsteer::sim_rapier::{Measurement, Scene, SimSettings, Urdf, World};
+use headsteer::stepper::Phase;
+use headsteer::{Command, Config, Scenario, Simulation, SimulationSettings};
 
-fn standing_world(settings: SimSettings) -> (World, Vec<f64>) {
-    let robot = wbik::builtin::hrp2c().expect("built-in model");
-    let (base, _) = robot.config.half_sitting(&robot.model).expect("half-sitting");
-    let q: BTreeMap<String, f64> =
-        robot.config.half_sitting_deg.iter().map(|(k, v)| (k.clone(), v.to_radians())).collect();
-    let mut world = World::new(Urdf::Text(&robot.urdf), settings, &q, &base, &Scene::empty())
-        .expect("world builds");
+/// The world as it was before issue 17, on the hrp2c config's other settings.
+fn before(s: &SimSettings) -> SimSettings {
+    SimSettings {
+        solver_iterations: 5,
+        pgs_iterations: 1,
+        split_joints: Vec::new(),
+        limit_margin: f64::INFINITY,
+        ..s.clone()
+    }
+}
+
+/// The initial joint positions (by name) and base pose of a [`Simulation`] of `config`.
+fn initial(config: &Config) -> (BTreeMap<String, f64>, nalgebra::Isometry3<f64>) {
+    let ctl = headsteer::Controller::new(config.clone()).expect("controller");
+    let model = &config.robot.model;
+    let q = model.joint_names().map(str::to_string).zip(ctl.state().q.iter().copied()).collect();
+    (q, ctl.state().base)
+}
+
+fn fresh_world(config: &Config, settings: &SimSettings) -> World {
+    let (q, base) = initial(config);
+    World::new(Urdf::Text(&config.robot.urdf), settings.clone(), &q, &base, &Scene::empty())
+        .expect("world builds")
+}
+
+/// A recorded closed-loop run: the command of every tick, the ticks spent stepping (the
+/// first 6 s of them), and the measurement at the end of that window.
+struct Recording {
+    commands: Vec<Vec<f64>>,
+    window: Range<usize>,
+    last: Measurement,
+}
+
+fn record(config: &Config, settings: &SimSettings) -> Recording {
+    let sim_settings =
+        SimulationSettings::for_config(config).expect("settings").world(settings.clone());
+    let mut sim = Simulation::new(config.clone(), sim_settings, &Scene::empty()).expect("sim");
+    let scenario = Scenario::builtin("turn-on-spot").expect("scenario");
+    let commands: Vec<Command> = scenario.commands(0.005);
+    let mut out = Vec::new();
+    let mut start = None;
+    for (k, c) in commands.iter().enumerate() {
+        sim.tick(c).expect("tick");
+        out.push(sim.command().to_vec());
+        if start.is_none() && sim.state().phase == Phase::Stepping {
+            start = Some(k);
+        }
+        if let Some(s) = start {
+            if k + 1 - s == 1200 {
+                break;
+            }
+        }
+    }
+    assert!(!sim.observation().fell, "the recorded run fell");
+    let start = start.expect("turn-on-spot steps");
+    assert!(sim.state().steps >= 1, "the window holds a step");
+    Recording { window: start..out.len(), commands: out, last: sim.measurement().clone() }
+}
+
+/// A world replayed up to the start of the recording's stepping window.
+fn at_window_start(config: &Config, settings: &SimSettings, rec: &Recording) -> World {
+    let mut w = fresh_world(config, settings);
+    for c in &rec.commands[..rec.window.start] {
+        w.step(c).expect("step");
+    }
+    w
+}
+
+fn standing(c: &mut Criterion, name: &str, config: &Config, settings: &SimSettings) {
+    let mut world = fresh_world(config, settings);
     let command = world.command().to_vec();
     // Past the start-up transient, as in a running session.
     for _ in 0..200 {
         world.step(&command).expect("step");
     }
-    (world, command)
-}
-
-fn bench(c: &mut Criterion, name: &str, settings: SimSettings) {
-    let (mut world, command) = standing_world(settings);
     c.bench_function(name, |b| {
         b.iter(|| {
             let m = world.step(black_box(&command)).expect("step");
@@ -35,18 +104,42 @@ fn bench(c: &mut Criterion, name: &str, settings: SimSettings) {
     assert!(world.measurement().fall.is_none(), "{name}: the robot fell during the bench");
 }
 
+fn stepping(c: &mut Criterion, name: &str, config: &Config, settings: &SimSettings) {
+    let rec = record(config, settings);
+    // The replay is the recorded run, bit for bit.
+    let mut check = at_window_start(config, settings, &rec);
+    for cmd in &rec.commands[rec.window.clone()] {
+        check.step(cmd).expect("step");
+    }
+    assert!(check.measurement() == &rec.last, "{name}: the replay differs from the recording");
+    let mut world = at_window_start(config, settings, &rec);
+    let mut next = rec.window.start;
+    c.bench_function(name, |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                if next == rec.window.end {
+                    world = at_window_start(config, settings, &rec);
+                    next = rec.window.start;
+                }
+                let t = Instant::now();
+                black_box(world.step(black_box(&rec.commands[next])).expect("step"));
+                total += t.elapsed();
+                next += 1;
+            }
+            total
+        })
+    });
+    assert!(world.measurement().fall.is_none(), "{name}: the robot fell during the bench");
+}
+
 fn sim_step(c: &mut Criterion) {
-    bench(c, "sim_step", SimSettings::default());
-    let alt = |dt, substeps, iterations| {
-        SimSettings::builder()
-            .dt(dt)
-            .substeps(substeps)
-            .solver_iterations(iterations)
-            .build()
-            .expect("settings")
-    };
-    bench(c, "sim_step_1ms_steps", alt(0.001, 5, 1));
-    bench(c, "sim_step_1ms_4iter", alt(0.001, 5, 4));
+    let config = Config::builtin().expect("config");
+    let settings = SimulationSettings::for_config(&config).expect("settings").world;
+    standing(c, "sim_step/standing", &config, &settings);
+    stepping(c, "sim_step/stepping", &config, &settings);
+    standing(c, "sim_step/standing_before", &config, &before(&settings));
+    stepping(c, "sim_step/stepping_before", &config, &before(&settings));
 }
 
 criterion_group!(benches, sim_step);
