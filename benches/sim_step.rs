@@ -67,10 +67,8 @@ fn record(config: &Config, settings: &SimSettings) -> Recording {
         if start.is_none() && sim.state().phase == Phase::Stepping {
             start = Some(k);
         }
-        if let Some(s) = start {
-            if k + 1 - s == 1200 {
-                break;
-            }
+        if start.is_some_and(|s| k + 1 - s == 1200) {
+            break;
         }
     }
     assert!(!sim.observation().fell, "the recorded run fell");

@@ -525,10 +525,10 @@ impl RobotDesc {
             .motor_model(jd.axis, MotorModel::ForceBased)
             .motor_position(jd.axis, q[j] as f32, g.stiffness as f32, g.damping as f32)
             .motor_max_force(jd.axis, motor_force_bound(g, jd.effort));
-            if let Some([lo, hi]) = jd.limits {
-                if limit_active([lo, hi], q[j], 0.0, settings.limit_margin) {
-                    b = b.limits(jd.axis, [lo as f32, hi as f32]);
-                }
+            if let Some([lo, hi]) = jd.limits
+                && limit_active([lo, hi], q[j], 0.0, settings.limit_margin)
+            {
+                b = b.limits(jd.axis, [lo as f32, hi as f32]);
             }
             let (p, c) = (handles[jd.parent_body], handles[jd.child_body]);
             if split[j] {
@@ -544,10 +544,10 @@ impl RobotDesc {
         // The multibodies in body order (the root's first), each once.
         let mut multibodies: Vec<MultibodyIndex> = Vec::new();
         for &h in &handles {
-            if let Some(l) = world.multibody_joints.rigid_body_link(h) {
-                if !multibodies.contains(&l.multibody) {
-                    multibodies.push(l.multibody);
-                }
+            if let Some(l) = world.multibody_joints.rigid_body_link(h)
+                && !multibodies.contains(&l.multibody)
+            {
+                multibodies.push(l.multibody);
             }
         }
         for &mb_index in &multibodies {

@@ -157,13 +157,21 @@ fn limits_left_out_of_the_solver_far_from_them_change_nothing() {
     }
 }
 
+/// A joint's URDF limits, read by wbik.
+fn urdf_limits(name: &str) -> (f64, f64) {
+    let robot = wbik::builtin::hrp2c().unwrap();
+    let i = robot.model.joint_index(name).unwrap();
+    let l = &robot.model.joints()[i].limits;
+    (l.lower, l.upper)
+}
+
 #[test]
 fn joints_stop_at_their_limits() {
     // A command past a limit is held at the limit (the motor's target is clamped, the limit
     // constraint takes over near it)...
     let mut w = world(SimSettings::default(), &Scene::empty());
     let yaw = w.joint_index("HEAD_JOINT0").unwrap();
-    let upper = std::f64::consts::FRAC_PI_4;
+    let (_, upper) = urdf_limits("HEAD_JOINT0");
     let mut c = w.command().to_vec();
     c[yaw] = 3.0;
     for _ in 0..200 {
@@ -174,17 +182,18 @@ fn joints_stop_at_their_limits() {
     // ...and a limp head falls onto its pitch limit and rests there: only the limit
     // constraint holds it.
     let pitch = w.joint_index("HEAD_JOINT1").unwrap();
+    let (lo, hi) = urdf_limits("HEAD_JOINT1");
     w.set_joint_gains("HEAD_JOINT1", 0.0, 0.0).unwrap();
     let mut worst = 0.0f64;
     for _ in 0..400 {
         let m = w.step(&c).unwrap();
-        worst = worst.max(m.q[pitch] - 0.785_398_163).max(-0.523_598_776 - m.q[pitch]);
+        worst = worst.max(m.q[pitch] - hi).max(lo - m.q[pitch]);
     }
     let m = w.measurement();
     eprintln!("limp head: pitch {:.4} rad, worst beyond a limit {worst:.5} rad", m.q[pitch]);
     assert!(m.fall.is_none());
     assert!(worst < 0.01, "head pitch {worst} rad beyond its limit");
-    let at_limit = (m.q[pitch] - 0.785_398_163).abs().min((m.q[pitch] + 0.523_598_776).abs());
+    let at_limit = (m.q[pitch] - hi).abs().min((m.q[pitch] - lo).abs());
     assert!(at_limit < 0.01, "the limp head rests at {} rad, not on a limit", m.q[pitch]);
 }
 
