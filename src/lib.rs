@@ -14,6 +14,7 @@ pub mod offload;
 pub mod plot;
 pub mod replay;
 mod run;
+pub mod words;
 
 pub use run::{RunFailure, World, run_scenario, run_scenario_observed};
 

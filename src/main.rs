@@ -10,7 +10,8 @@
 //!   seeded random steering sessions in the Rapier world; falls, worst CoP margin, time.
 //! - `headsteer replay FILE.mcap`: re-runs a logged run (kinematic or Rapier world) and checks
 //!   every state bit for bit.
-//! - `headsteer plot FILE.mcap --out DIR`: the paper's figures of a logged run, PNG and SVG.
+//! - `headsteer plot FILE.mcap [--out DIR]`: the paper's figures of a logged run, PNG and SVG
+//!   (default folder: `FILE.figures/` next to the log).
 //! - `headsteer scenarios`: the built-in scenarios.
 //! - `headsteer model [--model URDF --config TOML]`: the robot's summary.
 //! - `headsteer live [--world kinematic|rapier] [--model URDF --config TOML] [--log FILE.mcap]
@@ -26,6 +27,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use headsteer::sim::soak;
+use headsteer::words::{count, count_w};
 use headsteer::{
     Config, ControllerError, FnObserver, Observer, Scenario, SimulationSettings, Summary, Tick,
     World, plot, replay, run_scenario_observed,
@@ -43,7 +45,7 @@ struct Cli {
 #[derive(clap::Args, Clone)]
 struct RobotArgs {
     /// A robot URDF (with --config); default: the built-in HRP-2-class humanoid.
-    #[arg(long, requires = "config")]
+    #[arg(long)]
     model: Option<PathBuf>,
     /// The robot config TOML (its `urdf` entry is used unless --model is given).
     #[arg(long)]
@@ -117,9 +119,9 @@ enum Cmd {
         /// The MCAP log.
         #[arg(value_name = "FILE.mcap")]
         file: PathBuf,
-        /// Output folder.
+        /// Output folder (default: FILE.figures/ next to the log).
         #[arg(long, value_name = "DIR")]
-        out: PathBuf,
+        out: Option<PathBuf>,
     },
     /// List the built-in scenarios.
     Scenarios,
@@ -171,12 +173,30 @@ enum Cmd {
     },
 }
 
-fn load_config(robot: &RobotArgs) -> Result<Config, ControllerError> {
-    match (&robot.model, &robot.config) {
-        (Some(urdf), Some(cfg)) => Config::load_with_urdf(urdf, cfg),
-        (None, Some(cfg)) => Config::load(cfg),
-        _ => Config::builtin(),
+/// The robot config of `--model`/`--config`, every section checked now, whichever world
+/// runs it: the Rapier world's `[simulation]` too.
+fn load_config(robot: &RobotArgs) -> CliResult<Config> {
+    let config = match (&robot.model, &robot.config) {
+        (Some(urdf), Some(cfg)) => Config::load_with_urdf(urdf, cfg)?,
+        (None, Some(cfg)) => Config::load(cfg)?,
+        (Some(urdf), None) => {
+            return Err(format!(
+                "--model {} needs --config TOML (the robot config: frames, half-sitting, feet; \
+                 models/hrp2c/hrp2c.toml is an example)",
+                urdf.display()
+            )
+            .into());
+        }
+        (None, None) => Config::builtin()?,
+    };
+    if let Err(e) = SimulationSettings::for_config(&config) {
+        return Err(match &robot.config {
+            Some(cfg) => format!("{}: {e}", cfg.display()),
+            None => e.to_string(),
+        }
+        .into());
     }
+    Ok(config)
 }
 
 fn load_scenario(name: &str) -> Result<Scenario, ControllerError> {
@@ -277,7 +297,8 @@ fn demo(out: &Path, world: World) -> CliResult<()> {
         World::Kinematic => "kinematic world",
         World::Rapier => "Rapier world",
     };
-    println!("headsteer demo: the three scenarios of Sreenivasa et al. (IROS 2009), {name}\n");
+    println!("headsteer demo: the three scenarios of Sreenivasa et al. (IROS 2009), {name}");
+    println!("(a few minutes on 2 cores; a line on stderr as each scenario finishes)\n");
     let mut logs = Vec::new();
     let mut jobs = Vec::new();
     for name in Scenario::names() {
@@ -285,8 +306,13 @@ fn demo(out: &Path, world: World) -> CliResult<()> {
         jobs.push((Scenario::builtin(name)?, Config::builtin()?, log.clone()));
         logs.push((name, log));
     }
-    // The scenarios are independent: one thread each (the cores share them).
+    // The scenarios are independent: one thread each (the cores share them). In a terminal
+    // a bar each; either way a line when a scenario is done (wall time is measured around the
+    // runs, never inside the control loop).
     let bars = MultiProgress::new();
+    let total = jobs.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let start = std::time::Instant::now();
     let rows: Vec<Result<Summary, String>> = std::thread::scope(|scope| {
         let handles: Vec<_> = jobs
             .into_iter()
@@ -295,8 +321,28 @@ fn demo(out: &Path, world: World) -> CliResult<()> {
                     b if b.is_hidden() => b,
                     b => bars.add(b),
                 };
+                let (bars, done) = (&bars, &done);
                 scope.spawn(move || {
-                    run_one(config, &scenario, Some(&log), world, bar).map_err(|e| e.to_string())
+                    let in_terminal = !bar.is_hidden();
+                    let result = run_one(config, &scenario, Some(&log), world, bar)
+                        .map_err(|e| e.to_string());
+                    let n = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+                    let line = match &result {
+                        Ok(s) => format!(
+                            "[{n}/{total}] {} done: {:.1} s simulated, {}, in {:.0} s",
+                            scenario.name,
+                            s.duration_s,
+                            count(s.steps as u64, "step"),
+                            start.elapsed().as_secs_f64()
+                        ),
+                        Err(e) => format!("[{n}/{total}] {} failed: {e}", scenario.name),
+                    };
+                    if in_terminal {
+                        let _ = bars.println(line);
+                    } else {
+                        eprintln!("{line}");
+                    }
+                    result
                 })
             })
             .collect();
@@ -318,9 +364,15 @@ fn demo(out: &Path, world: World) -> CliResult<()> {
     }
     let figures = out.join("figures");
     let mut drawn = 0;
+    let mut skipped = Vec::new();
     for (name, log) in &logs {
         match plot::plot_file(log, figures.join(name)) {
-            Ok(files) => drawn += files.len(),
+            Ok(plotted) => {
+                drawn += plotted.files.len();
+                skipped.extend(
+                    plotted.skipped.into_iter().map(|(f, why)| format!("{name}/{f}: {why}")),
+                );
+            }
             // Figures need a system font; the logs are written either way.
             Err(e) => {
                 eprintln!("headsteer: figures skipped: {e}");
@@ -331,7 +383,14 @@ fn demo(out: &Path, world: World) -> CliResult<()> {
     let files: Vec<String> = logs.iter().map(|(_, l)| l.display().to_string()).collect();
     println!("\nlogs (open in Foxglove; check with `headsteer replay FILE`): {}", files.join(", "));
     if drawn > 0 {
-        println!("figures ({drawn} files, PNG and SVG): {}/<scenario>/", figures.display());
+        println!(
+            "figures ({}, PNG and SVG): {}/<scenario>/",
+            count(drawn as u64, "file"),
+            figures.display()
+        );
+    }
+    for s in skipped {
+        println!("  not drawn (constant data): {s}");
     }
     Ok(())
 }
@@ -371,12 +430,12 @@ fn soak_command(
             _ => "no fall".to_string(),
         };
         println!(
-            "seed {:>6}: {:5.1} s, {:>3} steps, {:>2} shoves, {} recoveries, min CoP margin {:6.3} m at {:5.1} s, max tilt {:4.1}°, {outcome}",
+            "seed {:>6}: {:5.1} s, {}, {}, {}, min CoP margin {:6.3} m at {:5.1} s, max tilt {:4.1}°, {outcome}",
             r.seed,
             r.duration_s,
-            r.steps,
-            r.pushes,
-            r.recoveries,
+            count_w(r.steps as u64, 3, "step"),
+            count_w(r.pushes as u64, 2, "shove"),
+            count(r.recoveries as u64, "recovery"),
             r.min_cop_margin_m,
             r.min_cop_margin_time_s,
             r.max_tilt_rad.to_degrees()
@@ -385,17 +444,17 @@ fn soak_command(
     let wall = start.elapsed().as_secs_f64();
     let s = soak::SoakSummary::of(&reports);
     println!(
-        "\n{} sessions, {:.0} s simulated: {} falls; worst CoP margin {:.4} m (seed {}); {} steps, {} shoves, {} recoveries; max tilt {:.1}°; {} ticks with no foot down",
-        s.sessions,
+        "\n{}, {:.0} s simulated: {}; worst CoP margin {:.4} m (seed {}); {}, {}, {}; max tilt {:.1}°; {} with no foot down",
+        count(s.sessions as u64, "session"),
         s.simulated_s,
-        s.falls,
+        count(s.falls as u64, "fall"),
         s.worst_cop_margin.0,
         s.worst_cop_margin.1,
-        s.steps,
-        s.pushes,
-        s.recoveries,
+        count(s.steps as u64, "step"),
+        count(s.pushes as u64, "shove"),
+        count(s.recoveries as u64, "recovery"),
         s.max_tilt_rad.to_degrees(),
-        s.airborne_ticks
+        count(s.airborne_ticks as u64, "tick")
     );
     println!(
         "wall time {wall:.1} s on {threads} threads: {:.2}x real time in all, {:.2}x per thread",
@@ -403,7 +462,7 @@ fn soak_command(
         s.simulated_s / wall / threads as f64
     );
     if s.falls > 0 {
-        return Err(format!("{} of {} sessions fell", s.falls, s.sessions).into());
+        return Err(format!("{} of {} fell", s.falls, count(s.sessions as u64, "session")).into());
     }
     Ok(())
 }
@@ -455,6 +514,66 @@ fn run_live(
     Ok(())
 }
 
+/// What `headsteer mouse` says on stderr while it publishes.
+struct MouseStatus {
+    from: String,
+    input: String,
+    rate_hz: f64,
+    keyboard: bool,
+    tty: bool,
+}
+
+impl MouseStatus {
+    /// A line of its own (after the status line, in a terminal).
+    fn say(&self, line: &str) {
+        if self.tty {
+            eprint!("\r\x1b[K");
+        }
+        eprintln!("{line}");
+    }
+}
+
+impl mouse::MouseEvents for MouseStatus {
+    fn ready(&mut self) {
+        eprintln!(
+            "headsteer mouse: {} -> {} at {} Hz; stop with Ctrl-C",
+            self.from, self.input, self.rate_hz
+        );
+        if self.keyboard {
+            eprintln!("{}", mouse::keyboard::HELP);
+        }
+    }
+
+    fn changed(&mut self, c: &headsteer::Command) {
+        let a = c.axes;
+        let line = format!(
+            "x {:+.2}  y {:+.2}  z {:+.2}  roll {:+.2}  pitch {:+.2}  yaw {:+.2}  buttons {:#x}",
+            a[0], a[1], a[2], a[3], a[4], a[5], c.buttons
+        );
+        if self.tty {
+            eprint!("\r\x1b[K{line}");
+        } else {
+            eprintln!("{line}");
+        }
+    }
+
+    fn listeners(&mut self, n: usize) {
+        if n == 0 {
+            self.say(&format!(
+                "headsteer mouse: warning: nothing subscribes to {}: no `headsteer live` is \
+                 listening (start one, or check --prefix); publishing anyway",
+                self.input
+            ));
+        } else {
+            self.say(&format!(
+                "headsteer mouse: {} listening on {}",
+                count(n as u64, "subscriber"),
+                self.input
+            ));
+        }
+    }
+}
+
 fn run_mouse(
     keyboard: bool,
     evdev: Option<Option<PathBuf>>,
@@ -485,33 +604,14 @@ fn run_mouse(
         mouse::Source::Spacenavd(p) => format!("spacenavd {}", p.display()),
     };
     let keyboard = source == mouse::Source::Keyboard;
-    let ready = || {
-        eprintln!(
-            "headsteer mouse: {from} -> {} at {} Hz; stop with Ctrl-C",
-            live::ipc::input_service(&prefix),
-            config.rate_hz
-        );
-        if keyboard {
-            eprintln!("{}", mouse::keyboard::HELP);
-        }
-    };
-    let report = mouse::run(&source, &config, &prefix, ready, |c| {
-        let a = c.axes;
-        let line = format!(
-            "x {:+.2}  y {:+.2}  z {:+.2}  roll {:+.2}  pitch {:+.2}  yaw {:+.2}  buttons {:#x}",
-            a[0], a[1], a[2], a[3], a[4], a[5], c.buttons
-        );
-        if tty {
-            eprint!("\r\x1b[K{line}");
-        } else {
-            eprintln!("{line}");
-        }
-    });
+    let input = live::ipc::input_service(&prefix);
+    let mut events = MouseStatus { from, input, rate_hz: config.rate_hz, keyboard, tty };
+    let report = mouse::run(&source, &config, &prefix, &mut events);
     if tty {
         eprintln!();
     }
     let report = report?;
-    eprintln!("headsteer mouse: {} samples published", report.published);
+    eprintln!("headsteer mouse: {} published", count(report.published, "sample"));
     Ok(())
 }
 
@@ -521,7 +621,7 @@ fn main() -> ExitCode {
         None => demo(Path::new("out"), World::Rapier),
         Some(Cmd::Demo { out, world }) => demo(&out, world),
         Some(Cmd::Soak { sessions, duration, seed, threads, no_pushes, paper_steps, robot }) => {
-            load_config(&robot).map_err(Into::into).and_then(|mut c| {
+            load_config(&robot).and_then(|mut c| {
                 if paper_steps {
                     c.stepping.min_step_scale = 1.0;
                 }
@@ -531,13 +631,19 @@ fn main() -> ExitCode {
         Some(Cmd::Replay { file }) => {
             replay::replay_file(&file).map(|r| println!("{r}")).map_err(Into::into)
         }
-        Some(Cmd::Plot { file, out }) => plot::plot_file(&file, &out)
-            .map(|files| {
-                for f in files {
-                    println!("{}", f.display());
-                }
-            })
-            .map_err(Into::into),
+        Some(Cmd::Plot { file, out }) => {
+            let out = out.unwrap_or_else(|| plot::default_out(&file));
+            plot::plot_file(&file, out)
+                .map(|plotted| {
+                    for f in &plotted.files {
+                        println!("{}", f.display());
+                    }
+                    for (figure, why) in &plotted.skipped {
+                        eprintln!("headsteer: {figure} not drawn: {why}");
+                    }
+                })
+                .map_err(Into::into)
+        }
         Some(Cmd::Scenarios) => {
             for name in Scenario::names() {
                 match Scenario::builtin(name) {
@@ -554,10 +660,10 @@ fn main() -> ExitCode {
             run_mouse(keyboard, evdev, spacenavd, config, prefix)
         }
         Some(Cmd::Model { robot }) => {
-            load_config(&robot).and_then(|c| model_summary(&c)).map_err(Into::into)
+            load_config(&robot).and_then(|c| model_summary(&c).map_err(Into::into))
         }
-        Some(Cmd::Run { scenario, world, robot, json, events, log }) => {
-            load_config(&robot).map_err(Into::into).and_then(|config| {
+        Some(Cmd::Run { scenario, world, robot, json, events, log }) => load_config(&robot)
+            .and_then(|config| {
                 let scenario = load_scenario(&scenario)?;
                 let bar = progress_bar(&scenario.name);
                 let summary = if events {
@@ -589,8 +695,7 @@ fn main() -> ExitCode {
                     table(&[summary]);
                 }
                 Ok(())
-            })
-        }
+            }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

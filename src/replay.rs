@@ -16,6 +16,8 @@ use std::path::Path;
 use serde::Serialize;
 use serde_json::Value;
 
+use crate::words::count;
+
 use controller::{Controller, KINEMATIC, Kinematic, Plant, Runner};
 use runlog::{
     ControllerStateMsg, FootstepMsg, FootstepsMsg, InputMsg, LogError, LogFile, SimMeasuredMsg,
@@ -46,8 +48,12 @@ impl fmt::Display for ReplayReport {
         let what = if self.scene.is_some() { "state and measurement" } else { "state" };
         write!(
             f,
-            "replay OK: {} ({} world{scene}), {} ticks, {:.3} s, {} steps: every {what} identical to the log",
-            self.scenario, self.world, self.ticks, self.duration_s, self.steps
+            "replay OK: {} ({} world{scene}), {}, {:.3} s, {}: every {what} identical to the log",
+            self.scenario,
+            self.world,
+            count(self.ticks as u64, "tick"),
+            self.duration_s,
+            count(self.steps, "step")
         )
     }
 }

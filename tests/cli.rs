@@ -30,16 +30,56 @@ fn run_prints_one_json_object() {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     assert_eq!(v["scenario"], "look-under-table");
+    assert_tick_exact(&text, &v);
+    // The scenario's length, from its script (scenarios/look-under-table.csv ends at 9.5 s).
+    assert_eq!(v["ticks"].as_u64(), Some(1900), "9.5 s at 5 ms");
     assert_eq!(v["world"], "kinematic");
     assert!(v["com_height_drop_m"].as_f64().unwrap() >= 0.12);
+}
+
+/// The numbers printed after `"key":` in JSON text (a number or an array of numbers).
+fn printed_numbers<'a>(text: &'a str, key: &str) -> Vec<&'a str> {
+    let at = text.find(&format!("\"{key}\":")).unwrap_or_else(|| panic!("no {key} in {text}"));
+    let rest = &text[at + key.len() + 3..];
+    let end = if rest.starts_with('[') {
+        rest.find(']').unwrap() + 1
+    } else {
+        rest.find([',', '}']).unwrap()
+    };
+    rest[..end].trim_matches(['[', ']']).split(',').filter(|n| !n.is_empty()).collect()
+}
+
+/// Times are whole ticks of 5 ms: `t · 200` is an integer (the tick count for the duration),
+/// and the printed decimal has at most three places (no float noise).
+fn assert_tick_exact(text: &str, v: &serde_json::Value) {
+    let ticks = v["ticks"].as_u64().expect("ticks");
+    let d = v["duration_s"].as_f64().unwrap();
+    assert_eq!(d * 200.0, ticks as f64, "duration_s {d} is not {ticks} ticks");
+    let steps: Vec<f64> =
+        v["step_durations_s"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let mut sum_ticks = 0.0;
+    for s in &steps {
+        assert_eq!((s * 200.0).fract(), 0.0, "step duration {s} is not whole ticks");
+        sum_ticks += s * 200.0;
+    }
+    assert!(sum_ticks <= ticks as f64);
+    let mut printed = printed_numbers(text, "duration_s");
+    printed.extend(printed_numbers(text, "step_durations_s"));
+    assert_eq!(printed.len(), steps.len() + 1, "{text}");
+    for n in printed {
+        let decimals = n.split_once('.').map_or(0, |(_, f)| f.len());
+        assert!(decimals <= 3, "float noise in {n}: {text}");
+    }
 }
 
 #[test]
 fn run_events_prints_one_line_per_event_beside_the_json() {
     let out = headsteer(&["run", "--scenario", "turn-on-spot", "--json", "--events"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value =
-        serde_json::from_str(String::from_utf8(out.stdout).unwrap().trim()).unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_str(text.trim()).unwrap();
+    assert!(v["steps"].as_u64().unwrap() >= 2);
+    assert_tick_exact(&text, &v);
     let events = String::from_utf8(out.stderr).unwrap();
     let touchdowns: Vec<&str> = events.lines().filter(|l| l.contains(" touchdown ")).collect();
     // A second route: the recorder's step count.

@@ -18,8 +18,12 @@ fn dir(name: &str) -> PathBuf {
 const SCRIPT: &str = "# yaw then walk\n0, 0,0,0, 0,0,0\n0.2, 0,0,0, 0,0,1\n3, 0,0,0, 0,0,1\n3.5, 1,0,-0.3, 0,0,0\n7, 1,0,-0.3, 0,0,0\n";
 
 fn recorded(name: &str) -> PathBuf {
+    recorded_script(name, SCRIPT)
+}
+
+fn recorded_script(name: &str, script: &str) -> PathBuf {
     let path = dir(name).join("run.mcap");
-    let scenario = Scenario::parse("yaw-walk", SCRIPT).unwrap();
+    let scenario = Scenario::parse("yaw-walk", script).unwrap();
     run_scenario(Config::builtin().unwrap(), &scenario, World::Kinematic, Some(&path), |_| {})
         .unwrap();
     path
@@ -83,7 +87,9 @@ fn check_svg(path: &Path) -> (Vec<String>, usize) {
 fn every_figure_is_a_valid_png_and_svg_with_labels_and_data() {
     let log_path = recorded("all");
     let out = dir("all").join("figures");
-    let files = plot_file(&log_path, &out).unwrap();
+    let plotted = plot_file(&log_path, &out).unwrap();
+    assert_eq!(plotted.skipped, vec![]);
+    let files = plotted.files;
     assert_eq!(files.len(), 2 * FIGURES.len());
     let log = LogFile::read(&log_path).unwrap();
     for (stem, title, _) in FIGURES {
@@ -125,6 +131,68 @@ fn the_cli_plots_into_a_folder() {
     assert_eq!(listed.lines().count(), 10);
     for line in listed.lines() {
         assert!(Path::new(line).is_file(), "{line}");
+    }
+}
+
+/// Forward and down, never a yaw: the yaw command of Fig. 3a is 0 throughout.
+const NO_YAW: &str = "0, 0,0,0, 0,0,0\n0.2, 0.6,0,-0.5, 0,0,0\n3, 0.6,0,-0.5, 0,0,0\n";
+
+#[test]
+fn a_figure_of_constant_data_is_skipped_and_said_so() {
+    let log = recorded_script("no-yaw", NO_YAW);
+    let out = dir("no-yaw").join("figs");
+    let plotted = plot_file(&log, &out).unwrap();
+    // Only Fig. 3a: the other figures have data that moves (head path, CoM height, yaws of
+    // a walking body).
+    let skipped: Vec<&str> = plotted.skipped.iter().map(|(f, _)| *f).collect();
+    assert_eq!(skipped, ["fig3a_yaw_filter"], "{:?}", plotted.skipped);
+    assert!(plotted.skipped[0].1.contains("yaw command is 0.000"), "{:?}", plotted.skipped);
+    assert!(!out.join("fig3a_yaw_filter.png").exists());
+    assert!(!out.join("fig3a_yaw_filter.svg").exists());
+    assert_eq!(plotted.files.len(), 2 * (FIGURES.len() - 1));
+    for f in &plotted.files {
+        check_png_or_svg(f);
+    }
+    // The command line lists the files on stdout and says what it skipped, on stderr.
+    let o = Process::new(env!("CARGO_BIN_EXE_headsteer"))
+        .args(["plot", log.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert_eq!(String::from_utf8(o.stdout).unwrap().lines().count(), 8);
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("fig3a_yaw_filter not drawn: the yaw command is 0.000"), "{err}");
+}
+
+fn check_png_or_svg(f: &Path) {
+    if f.extension().is_some_and(|e| e == "png") {
+        check_png(f);
+    } else {
+        check_svg(f);
+    }
+}
+
+#[test]
+fn without_out_the_figures_go_next_to_the_log() {
+    let log = recorded("default-out");
+    let expected = log.with_file_name("run.figures");
+    assert!(!expected.exists());
+    let o = Process::new(env!("CARGO_BIN_EXE_headsteer"))
+        .args(["plot", log.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let listed = String::from_utf8(o.stdout).unwrap();
+    let files: Vec<&Path> = listed
+        .lines()
+        .filter(|l| l.ends_with(".png") || l.ends_with(".svg"))
+        .map(Path::new)
+        .collect();
+    assert!(!files.is_empty(), "{listed}");
+    for f in files {
+        assert_eq!(f.parent(), Some(expected.as_path()), "{listed}");
+        assert!(f.is_file(), "{}", f.display());
     }
 }
 

@@ -17,6 +17,7 @@
 
 use std::time::{Duration, Instant};
 
+use iceoryx2::node::NodeView;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
@@ -225,6 +226,75 @@ pub fn state_publisher(
     let name = state_service(prefix);
     let service = open_service::<StateSample>(node, &name, STATE_QOS)?;
     with_retry(node, &format!("publishing on {name}"), || service.publisher_builder().create())
+}
+
+/// Another live process, by its iceoryx2 node.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct OtherProcess {
+    /// Its process id.
+    pub pid: i64,
+    /// Its executable.
+    pub executable: String,
+    /// Its iceoryx2 node name.
+    pub node: String,
+}
+
+/// The first process other than `node`'s that publishes on `<prefix>/state` and is alive:
+/// another controller on the same prefix. Publishers of dead nodes (a crashed or killed
+/// `headsteer live`; their resources are removed when a node is created) never count, so a
+/// stale entry cannot block a restart.
+pub fn other_state_publisher(
+    node: &Node<ipc::Service>,
+    prefix: &str,
+) -> Result<Option<OtherProcess>, LiveError> {
+    let name = state_service(prefix);
+    let service = open_service::<StateSample>(node, &name, STATE_QOS)?;
+    let mut others = Vec::new();
+    service.dynamic_config().list_publishers(|p| {
+        if p.node_id != *node.id() {
+            others.push(p.node_id);
+        }
+        CallbackProgression::Continue
+    });
+    if others.is_empty() {
+        return Ok(None);
+    }
+    let mut found = None;
+    Node::<ipc::Service>::list(Config::global_config(), |state| {
+        if let NodeState::Alive(view) = &state
+            && others.contains(view.id())
+        {
+            found = Some(match view.details() {
+                Some(d) => OtherProcess {
+                    pid: i64::from(d.process_id().value()),
+                    executable: d.executable().to_string(),
+                    node: d.name().to_string(),
+                },
+                None => {
+                    OtherProcess { pid: -1, executable: "unknown".into(), node: "unknown".into() }
+                }
+            });
+            return CallbackProgression::Stop;
+        }
+        CallbackProgression::Continue
+    })
+    .map_err(|e| ipc_err("listing iceoryx2 nodes", e))?;
+    Ok(found)
+}
+
+/// Subscribers connected to a service (a publisher's listeners).
+pub fn subscribers<T: std::fmt::Debug + ZeroCopySend>(
+    service: &PubSubFactory<ipc::Service, T, ()>,
+) -> usize {
+    service.dynamic_config().number_of_subscribers()
+}
+
+/// The service `<prefix>/input`, opened or created (for [`subscribers`]).
+pub fn input_service_port(
+    node: &Node<ipc::Service>,
+    prefix: &str,
+) -> Result<PubSubFactory<ipc::Service, InputSample, ()>, LiveError> {
+    open_service::<InputSample>(node, &input_service(prefix), INPUT_QOS)
 }
 
 /// Sends a copy of `value`.

@@ -30,6 +30,7 @@ use simulation::{Simulation, SimulationError, SimulationSettings};
 
 use crate::World;
 use crate::offload::Offload;
+use crate::words::count;
 
 pub use guard::{GuardSettings, GuardSettingsBuilder, InputGuard, Refusal};
 pub use payload::{
@@ -62,6 +63,9 @@ pub enum LiveError {
     /// An input device: spacenavd, evdev, the terminal.
     #[error("{0}")]
     Device(String),
+    /// Another controller already runs on the service prefix (named with its process).
+    #[error("{0}")]
+    Busy(String),
 }
 
 /// Settings of [`run`].
@@ -235,38 +239,42 @@ impl fmt::Display for LiveReport {
         };
         writeln!(
             f,
-            "live: {} world, stopped by {by} after {} ticks ({:.3} s), {} steps{}",
+            "live: {} world, stopped by {by} after {} ({:.3} s), {}{}",
             self.world,
-            self.ticks,
+            count(self.ticks, "tick"),
             self.duration_s,
-            self.steps,
+            count(self.steps, "step"),
             if self.fell { ", FELL" } else { "" }
         )?;
         writeln!(
             f,
-            "timing: {} late ticks (> {:.1} ms), worst lateness {:.3} ms, {} missed deadlines, worst tick {:.3} ms",
-            self.late_ticks,
+            "timing: {} (> {:.1} ms), worst lateness {:.3} ms, {}, worst tick {:.3} ms",
+            count(self.late_ticks, "late tick"),
             self.late_threshold_ms,
             self.worst_lateness_ms,
-            self.missed_deadlines,
+            count(self.missed_deadlines, "missed deadline"),
             self.worst_tick_ms
         )?;
         write!(
             f,
-            "input: {} accepted, {} refused (non-finite {}, out of range {}, sequence {}, timestamp {}), {} watchdog trips, {} controller failures",
+            "input: {} accepted, {} refused (non-finite {}, out of range {}, sequence {}, timestamp {}), {}, {}",
             self.inputs_accepted,
             self.inputs_refused,
             self.refused_non_finite,
             self.refused_out_of_range,
             self.refused_sequence,
             self.refused_timestamp,
-            self.watchdog_trips,
-            self.controller_failures
+            count(self.watchdog_trips, "watchdog trip"),
+            count(self.controller_failures, "controller failure")
         )?;
         if let Some(log) = &self.log {
             match self.log_dropped {
                 0 => write!(f, "\nlog: {log}")?,
-                n => write!(f, "\nlog: {log} (INCOMPLETE: {n} ticks dropped by the writer queue)")?,
+                n => write!(
+                    f,
+                    "\nlog: {log} (INCOMPLETE: {} dropped by the writer queue)",
+                    count(n, "tick")
+                )?,
             }
         }
         Ok(())
@@ -327,6 +335,18 @@ where
     let node = ipc::node("headsteer-live")?;
     let input = ipc::input_subscriber(&node, &settings.prefix)?;
     let state_pub = ipc::state_publisher(&node, &settings.prefix)?;
+    // One controller per prefix: checked with our publisher in place, so of two started at
+    // once at least one sees the other (never both run).
+    if let Some(other) = ipc::other_state_publisher(&node, &settings.prefix)? {
+        return Err(LiveError::Busy(format!(
+            "another controller already publishes {}: pid {} ({}, iceoryx2 node {}); stop it, \
+             or steer on another --prefix",
+            ipc::state_service(&settings.prefix),
+            other.pid,
+            other.executable,
+            other.node
+        )));
+    }
     let mut logger = match &settings.log {
         Some(path) => {
             let run = RunInfo::new("live", "live steering over iceoryx2", world);
@@ -344,7 +364,7 @@ where
     ipc::send(&state_pub, sample)?;
     let leftovers = match removed {
         0 => String::new(),
-        n => format!(" (removed the leftovers of {n} dead iceoryx2 node(s))"),
+        n => format!(" (removed the leftovers of {})", count(n as u64, "dead iceoryx2 node")),
     };
     ready(&format!(
         "headsteer live: {world} world, reading {}, publishing {} every {:.1} ms{leftovers}",

@@ -293,7 +293,7 @@ impl MouseConfig {
     /// Parses a config text (see the module documentation).
     pub fn from_toml_str(text: &str) -> Result<MouseConfig, LiveError> {
         let file: FileConfig =
-            toml::from_str(text).map_err(|e| bad(e.message().replace('\n', " ")))?;
+            toml::from_str(text).map_err(|e| bad(wbik::toml_message(&e, text)))?;
         let mut c = MouseConfig::default();
         if let Some(r) = file.rate_hz {
             if !(r.is_finite() && (20.0..=1000.0).contains(&r)) {
@@ -333,6 +333,9 @@ impl MouseConfig {
     pub fn load(path: &Path) -> Result<MouseConfig, LiveError> {
         let text =
             std::fs::read_to_string(path).map_err(|e| bad(format!("{}: {e}", path.display())))?;
-        MouseConfig::from_toml_str(&text)
+        MouseConfig::from_toml_str(&text).map_err(|e| match e {
+            LiveError::Settings(m) => LiveError::Settings(format!("{}: {m}", path.display())),
+            e => e,
+        })
     }
 }

@@ -180,20 +180,34 @@ impl DeviceState {
     }
 }
 
+/// What [`run`] tells its caller while it publishes.
+pub trait MouseEvents {
+    /// The source and the service are open: publishing starts.
+    fn ready(&mut self);
+    /// A new command (for a status line).
+    fn changed(&mut self, command: &Command);
+    /// The number of subscribers to `<prefix>/input` went from zero to some (`n > 0`) or back
+    /// to zero (`n == 0`; also at the start when nobody listens): with no subscriber, nothing
+    /// steers.
+    fn listeners(&mut self, n: usize);
+}
+
+/// How often the subscriber count is looked at (ns).
+const LISTENER_CHECK_NS: u64 = 500_000_000;
+
 /// Reads `source` and publishes it on `<prefix>/input` at `config.rate_hz` until the source
-/// ends, a quit key, or SIGINT/SIGTERM. `ready` is called once the source and the service are
-/// open, `changed` with each new command (for a status line).
+/// ends, a quit key, or SIGINT/SIGTERM, telling `events` what happens.
 pub fn run(
     source: &Source,
     config: &MouseConfig,
     prefix: &str,
-    ready: impl FnOnce(),
-    mut changed: impl FnMut(&Command),
+    events: &mut impl MouseEvents,
 ) -> Result<MouseReport, LiveError> {
     ipc::check_prefix(prefix)?;
     ipc::remove_dead_nodes()?;
     let node = ipc::node("headsteer-mouse")?;
     let publisher = ipc::input_publisher(&node, prefix)?;
+    let service = ipc::input_service_port(&node, prefix)?;
     let (tx, rx) = mpsc::channel();
     let _terminal = match source {
         Source::Keyboard => Some(RawTerminal::new()),
@@ -211,19 +225,30 @@ pub fn run(
             keyboard::KeyboardState::default(),
         ),
     };
-    ready();
+    events.ready();
     let period = (1e9 / config.rate_hz).round() as u64;
     let mut next = monotonic_ns();
     let mut sequence = 0u64;
     let mut last = Command::ZERO;
-    changed(&last);
+    events.changed(&last);
+    // `None`: not looked at yet; then whether anybody listened at the last look.
+    let mut listened: Option<bool> = None;
+    let mut next_check = next;
     let mut end: Result<(), LiveError> = Ok(());
     loop {
         let now = monotonic_ns();
+        if now >= next_check {
+            let n = ipc::subscribers(&service);
+            if listened != Some(n > 0) {
+                events.listeners(n);
+                listened = Some(n > 0);
+            }
+            next_check = now + LISTENER_CHECK_NS;
+        }
         if now >= next {
             let cmd = device.command(now);
             if cmd != last {
-                changed(&cmd);
+                events.changed(&cmd);
                 last = cmd;
             }
             sequence += 1;
@@ -255,6 +280,6 @@ pub fn run(
     // A last zero: the head stops at once rather than after the watchdog time.
     sequence += 1;
     ipc::send(&publisher, InputSample::new(&Command::ZERO, sequence, monotonic_ns()))?;
-    changed(&Command::ZERO);
+    events.changed(&Command::ZERO);
     end.map(|()| MouseReport { published: sequence })
 }

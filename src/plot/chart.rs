@@ -36,7 +36,9 @@ impl Series {
     }
 }
 
-/// A figure: title, axes, series; `equal` keeps 1 m = 1 m on both axes (top views).
+/// A figure: title, axes, series; `equal` keeps 1 m = 1 m on both axes (top views);
+/// `min_y_span` is the smallest y range shown (data units, time plots), so that a curve that
+/// barely moves is drawn nearly flat instead of being stretched over the whole height.
 pub(super) struct Chart {
     pub(super) title: String,
     pub(super) x_label: String,
@@ -44,6 +46,7 @@ pub(super) struct Chart {
     pub(super) series: Vec<Series>,
     pub(super) equal: bool,
     pub(super) legend: SeriesLabelPosition,
+    pub(super) min_y_span: f64,
 }
 
 pub(super) const C_BLUE: RGBColor = RGBColor(31, 119, 180);
@@ -68,6 +71,10 @@ fn ranges(chart: &Chart, w: f64, h: f64) -> (Range<f64>, Range<f64>) {
     }
     if !(x0.is_finite() && y0.is_finite()) {
         return (0.0..1.0, 0.0..1.0);
+    }
+    if !chart.equal && y1 - y0 < chart.min_y_span {
+        let mid = (y0 + y1) / 2.0;
+        (y0, y1) = (mid - chart.min_y_span / 2.0, mid + chart.min_y_span / 2.0);
     }
     let pad = |a: f64, b: f64, frac: f64| {
         let span = (b - a).max(1e-3 * a.abs().max(b.abs())).max(1e-6);
@@ -134,13 +141,21 @@ pub(super) fn draw<DB: DrawingBackend>(
             ),
         }
         .map_err(e)?;
-        let (color, dots) = (s.color, s.stroke == Stroke::Dots);
+        // The legend's swatch is drawn as the series is: dots as a dot of the same size,
+        // dashes as dashes, lines as a line.
+        let (color, stroke, width) = (s.color, s.stroke, s.width);
         anno.label(s.label.as_str()).legend(move |(x, y)| {
-            if dots {
-                PathElement::new(vec![(x + 8, y), (x + 16, y)], color.stroke_width(8))
-            } else {
-                PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
-            }
+            let line = color.stroke_width(3);
+            let (dot, first, second): (u32, Vec<(i32, i32)>, Vec<(i32, i32)>) = match stroke {
+                Stroke::Dots => (width, vec![], vec![]),
+                Stroke::Dashed => (0, vec![(0, 0), (9, 0)], vec![(15, 0), (24, 0)]),
+                Stroke::Solid => (0, vec![(0, 0), (24, 0)], vec![]),
+            };
+            let dot_style = if dot > 0 { color.filled() } else { color.mix(0.0).filled() };
+            EmptyElement::at((x, y))
+                + Circle::new((12, 0), dot, dot_style)
+                + PathElement::new(first, line)
+                + PathElement::new(second, line)
         });
     }
     cc.configure_series_labels()

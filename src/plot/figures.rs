@@ -6,23 +6,46 @@ use zmp_preview::FootPose;
 use super::chart::{
     C_BLUE, C_BROWN, C_GREEN, C_GREY, C_LIGHT, C_ORANGE, C_PURPLE, C_RED, Chart, Series, Stroke,
 };
-use super::{FIGURES, PlotError, RunData};
+use super::{FIGURES, RunData};
 use crate::log::{FootstepsMsg, LogFile};
+use crate::words::count;
+
+/// A figure to draw, or why it is not drawn (its data is constant).
+pub(super) type Figure = Result<Chart, String>;
 
 fn title(chart: &str, log: &LogFile) -> String {
     format!("{chart} - {}", log.meta.scenario)
 }
 
-pub(super) fn fig3a(d: &RunData, log: &LogFile) -> Chart {
-    let raw =
-        log.raw.iter().zip(&d.t[1..]).filter_map(|(m, &t)| m.axes[5].map(|y| (t, y))).collect();
+/// Largest minus smallest of the finite values (0 for none). A figure whose data spans
+/// (nearly) nothing is skipped: its axis would be ten labels of the same number.
+fn span(values: impl IntoIterator<Item = f64>) -> f64 {
+    let (lo, hi) = values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if lo <= hi { hi - lo } else { 0.0 }
+}
+
+pub(super) fn fig3a(d: &RunData, log: &LogFile) -> Figure {
+    let raw = log
+        .raw
+        .iter()
+        .zip(&d.t[1..])
+        .filter_map(|(m, &t)| m.axes[5].map(|y| (t, y)))
+        .collect::<Vec<_>>();
     let filtered = log
         .filtered
         .iter()
         .zip(&d.t[1..])
         .filter_map(|(m, &t)| m.axes[5].map(|y| (t, y)))
-        .collect();
-    Chart {
+        .collect::<Vec<_>>();
+    let all = raw.iter().chain(&filtered).map(|p: &(f64, f64)| p.1);
+    if span(all.clone()) <= 1e-9 {
+        let v = all.clone().next().unwrap_or(0.0);
+        return Err(format!("the yaw command is {v:.3} throughout: no yaw to show"));
+    }
+    Ok(Chart {
         title: title(FIGURES[0].1, log),
         x_label: "time (s)".into(),
         y_label: "yaw command (normalised, -1 to 1)".into(),
@@ -32,7 +55,9 @@ pub(super) fn fig3a(d: &RunData, log: &LogFile) -> Chart {
         ],
         equal: false,
         legend: SeriesLabelPosition::UpperRight,
-    }
+        // A tenth of full deflection at least: a tiny command is drawn as tiny.
+        min_y_span: 0.1,
+    })
 }
 
 fn rectangle(position: (f64, f64), yaw: f64, sole: (f64, f64)) -> Vec<(f64, f64)> {
@@ -75,7 +100,7 @@ fn footprints(d: &RunData, log: &LogFile, upto: usize, grey: bool) -> Vec<Series
     let mut out = Vec::new();
     if grey {
         out.push(Series {
-            label: format!("footprints (start and {executed} steps)"),
+            label: format!("footprints (start and {})", count(executed as u64, "step")),
             color: C_LIGHT,
             width: 2,
             stroke: Stroke::Solid,
@@ -92,7 +117,7 @@ fn footprints(d: &RunData, log: &LogFile, upto: usize, grey: bool) -> Vec<Series
         });
         if !steps.is_empty() {
             out.push(Series {
-                label: format!("footprints ({} steps)", steps.len()),
+                label: format!("footprints ({})", count(steps.len() as u64, "step")),
                 color: step_colour,
                 width: 2,
                 stroke: Stroke::Solid,
@@ -126,9 +151,18 @@ fn first_steps(log: &LogFile, n: u64, after: f64) -> usize {
     })
 }
 
-pub(super) fn fig3bc(d: &RunData, log: &LogFile) -> Chart {
+/// Why a top view of the head's path is not drawn: the head never moved over the ground.
+fn still_head(head: &[(f64, f64)]) -> Option<String> {
+    let moved = span(head.iter().map(|p| p.0)).max(span(head.iter().map(|p| p.1)));
+    (moved <= 1e-9).then(|| "the head's ground projection never moved: no path to show".into())
+}
+
+pub(super) fn fig3bc(d: &RunData, log: &LogFile) -> Figure {
     // The first two steps, as in the paper's snapshots.
     let end = first_steps(log, 2, 0.5);
+    if let Some(why) = still_head(&d.head[..end]) {
+        return Err(why);
+    }
     let mut series = footprints(d, log, end - 1, false);
     let r = d.safe_radius;
     let triggers: Vec<usize> = d.triggers.iter().copied().filter(|&k| k < end).collect();
@@ -151,19 +185,23 @@ pub(super) fn fig3bc(d: &RunData, log: &LogFile) -> Chart {
             paths: vec![triggers.iter().map(|&k| d.head[k]).collect()],
         });
     }
-    Chart {
+    Ok(Chart {
         title: title(FIGURES[1].1, log),
         x_label: "x (m)".into(),
         y_label: "y (m)".into(),
         series,
         equal: true,
         legend: SeriesLabelPosition::UpperRight,
-    }
+        min_y_span: 0.0,
+    })
 }
 
-pub(super) fn fig4b(d: &RunData, log: &LogFile) -> Result<Chart, PlotError> {
+pub(super) fn fig4b(d: &RunData, log: &LogFile) -> Figure {
     // The first steps: up to one second after the fourth touchdown (or the whole run).
     let end = first_steps(log, 4, 1.0);
+    if d.yaws.iter().all(|y| span(y[..end].iter().copied()) <= 1e-6) {
+        return Err("no yaw of head, chest, waist or feet changed: nothing turned".into());
+    }
     let names = ["head", "chest", "waist", "left foot", "right foot"];
     let colors = [C_BLUE, C_ORANGE, C_GREEN, C_RED, C_PURPLE];
     let series = names
@@ -185,27 +223,36 @@ pub(super) fn fig4b(d: &RunData, log: &LogFile) -> Result<Chart, PlotError> {
         series,
         equal: false,
         legend: SeriesLabelPosition::UpperLeft,
+        // At least 10°: a turn of a fraction of a degree is drawn as one.
+        min_y_span: 10.0,
     })
 }
 
-pub(super) fn fig5b(d: &RunData, log: &LogFile) -> Chart {
+pub(super) fn fig5b(d: &RunData, log: &LogFile) -> Figure {
+    if let Some(why) = still_head(&d.head) {
+        return Err(why);
+    }
     let mut series = footprints(d, log, log.states.len() - 1, true);
     series.push(Series::line("head ground projection", C_BLUE, d.head.clone()));
     series.push(Series::line("CoM ground projection", C_RED, d.com.clone()));
-    Chart {
+    Ok(Chart {
         title: title(FIGURES[3].1, log),
         x_label: "x (m)".into(),
         y_label: "y (m)".into(),
         series,
         equal: true,
         legend: SeriesLabelPosition::UpperRight,
-    }
+        min_y_span: 0.0,
+    })
 }
 
-pub(super) fn fig6b(d: &RunData, log: &LogFile) -> Chart {
+pub(super) fn fig6b(d: &RunData, log: &LogFile) -> Figure {
     let z0 = d.com_z[0];
     let t_end = *d.t.last().unwrap_or(&0.0);
-    Chart {
+    if span(d.com_z.iter().copied()) <= 1e-9 {
+        return Err(format!("the CoM height is {z0:.4} m throughout: nothing to show"));
+    }
+    Ok(Chart {
         title: title(FIGURES[4].1, log),
         x_label: "time (s)".into(),
         y_label: "CoM height (m)".into(),
@@ -220,5 +267,7 @@ pub(super) fn fig6b(d: &RunData, log: &LogFile) -> Chart {
         ],
         equal: false,
         legend: SeriesLabelPosition::UpperRight,
-    }
+        // At least 5 cm: millimetres of sway while stepping are drawn as millimetres.
+        min_y_span: 0.05,
+    })
 }

@@ -128,17 +128,31 @@ fn ensure_font() -> Result<(), PlotError> {
         .clone()
 }
 
-/// Draws every figure of `log` into `out_dir` (created if needed); returns the files written.
-pub fn plot_file(
-    log: impl AsRef<Path>,
-    out_dir: impl AsRef<Path>,
-) -> Result<Vec<PathBuf>, PlotError> {
+/// The folder `headsteer plot` draws into without `--out`: `FILE.figures/` next to the log
+/// (`runs/a.mcap` → `runs/a.figures`).
+pub fn default_out(log: &Path) -> PathBuf {
+    let stem = log.file_stem().map_or_else(|| "run".into(), |s| s.to_string_lossy().into_owned());
+    log.with_file_name(format!("{stem}.figures"))
+}
+
+/// What [`plot_log`] did: the files written and the figures it skipped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plotted {
+    /// The files written: PNG and SVG of each figure drawn.
+    pub files: Vec<PathBuf>,
+    /// The figures not drawn because their data is constant (a flat line means nothing, e.g.
+    /// the yaw command of a run without yaw): file stem and why, in words.
+    pub skipped: Vec<(&'static str, String)>,
+}
+
+/// Draws every figure of `log` into `out_dir` (created if needed).
+pub fn plot_file(log: impl AsRef<Path>, out_dir: impl AsRef<Path>) -> Result<Plotted, PlotError> {
     plot_log(&LogFile::read(log)?, out_dir.as_ref())
 }
 
-/// Draws every figure of a log read back into `out_dir`; returns the files written (PNG and SVG
-/// of each figure).
-pub fn plot_log(log: &LogFile, out_dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
+/// Draws every figure of a log read back into `out_dir`, except those whose data is
+/// constant ([`Plotted::skipped`]).
+pub fn plot_log(log: &LogFile, out_dir: &Path) -> Result<Plotted, PlotError> {
     ensure_font()?;
     std::fs::create_dir_all(out_dir).map_err(|e| PlotError::Io {
         path: out_dir.display().to_string(),
@@ -148,12 +162,20 @@ pub fn plot_log(log: &LogFile, out_dir: &Path) -> Result<Vec<PathBuf>, PlotError
     let charts = [
         fig3a(&data, log),
         fig3bc(&data, log),
-        fig4b(&data, log)?,
+        fig4b(&data, log),
         fig5b(&data, log),
         fig6b(&data, log),
     ];
     let mut written = Vec::new();
+    let mut skipped = Vec::new();
     for ((stem, _, _), chart) in FIGURES.iter().zip(&charts) {
+        let chart = match chart {
+            Ok(c) => c,
+            Err(why) => {
+                skipped.push((*stem, why.clone()));
+                continue;
+            }
+        };
         let png = out_dir.join(format!("{stem}.png"));
         let svg = out_dir.join(format!("{stem}.svg"));
         let fail = |reason: String| PlotError::Draw { figure: stem.to_string(), reason };
@@ -170,7 +192,7 @@ pub fn plot_log(log: &LogFile, out_dir: &Path) -> Result<Vec<PathBuf>, PlotError
         written.push(png);
         written.push(svg);
     }
-    Ok(written)
+    Ok(Plotted { files: written, skipped })
 }
 
 /// The time series a figure needs, taken once from the log.

@@ -144,6 +144,11 @@ impl ControllerSettingsBuilder {
     }
 }
 
+/// A section's error, said to be in the config file `path`.
+fn in_file(e: ControllerError, path: &Path) -> ControllerError {
+    ControllerError::InFile { path: path.to_path_buf(), error: Box::new(e) }
+}
+
 #[derive(Deserialize, Default)]
 struct Sections {
     #[serde(default)]
@@ -173,7 +178,8 @@ impl Config {
 
     /// A robot from its config file (the URDF path is read from it).
     pub fn load(config_path: impl AsRef<Path>) -> Result<Config, ControllerError> {
-        Config::from_robot(Robot::load(config_path)?)
+        let path = config_path.as_ref();
+        Config::from_robot(Robot::load(path)?).map_err(|e| in_file(e, path))
     }
 
     /// A robot from a URDF file and a config file.
@@ -181,16 +187,16 @@ impl Config {
         urdf: impl AsRef<Path>,
         config: impl AsRef<Path>,
     ) -> Result<Config, ControllerError> {
-        Config::from_robot(Robot::load_with_urdf(urdf, config)?)
+        let path = config.as_ref();
+        Config::from_robot(Robot::load_with_urdf(urdf, path)?).map_err(|e| in_file(e, path))
     }
 
     /// Completes a loaded robot with the sections of its config text.
     pub fn from_robot(robot: Robot) -> Result<Config, ControllerError> {
         let text = &robot.config.source;
         let stepping = StepperParams::from_toml_str(text)?;
-        let sections: Sections = toml::from_str(text).map_err(|e| {
-            ControllerError::Config(e.message().lines().next().unwrap_or("bad TOML").to_string())
-        })?;
+        let sections: Sections = toml::from_str(text)
+            .map_err(|e| ControllerError::Config(wbik::toml_message(&e, text)))?;
         let controller = sections.controller.unwrap_or_default();
         controller.validate()?;
         let ik = IkSettings::builder().dt(controller.dt).build()?;

@@ -17,6 +17,7 @@ use crate::command::Command;
 use crate::config::Config;
 use crate::error::ControllerError;
 use crate::state::{Event, State};
+use crate::time::tick_time;
 
 /// The composed controller. Deterministic: the same config and commands give bit-identical
 /// states; nothing inside reads a clock.
@@ -286,6 +287,8 @@ impl Controller {
             self.state.events.push(Event::CommandRefused(e));
         }
         self.state.tick += 1;
+        // Also on a failed tick (step() sets it on success).
+        self.state.time = tick_time(self.state.tick, self.config.controller.dt);
         self.state.input = cmd.axes;
         self.state.refused = refusal.is_some();
         self.state.refused_total += u64::from(refusal.is_some());
@@ -303,7 +306,8 @@ impl Controller {
     fn step(&mut self, cmd: &Command) -> Result<(), ControllerError> {
         let c = self.config.controller.clone();
         let dt = c.dt;
-        let time = self.state.time + dt;
+        // From the count, not a running sum of dt: reported times are exact (tick_time).
+        let time = tick_time(self.state.tick + 1, dt);
         let model = self.stack.model().clone();
         model.forward_kinematics(&mut self.data, &self.base, &self.q)?;
         let head = *self.data.frame_pose(self.ids.head);

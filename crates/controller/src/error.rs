@@ -32,4 +32,13 @@ pub enum ControllerError {
     /// Settings of the loop (stabilizer, observers) out of range.
     #[error("settings: {0}")]
     Settings(String),
+    /// An error in the robot config file (its `[stepping]` or `[controller]` section): the
+    /// file, then the error.
+    #[error("{}: {error}", path.display())]
+    InFile {
+        /// The config file.
+        path: std::path::PathBuf,
+        /// What is wrong in it.
+        error: Box<ControllerError>,
+    },
 }

@@ -26,6 +26,7 @@ mod runner;
 mod scenario;
 mod stabilizer;
 mod state;
+mod time;
 
 pub use command::{AXES, Command, CommandError};
 pub use config::{Config, ControllerSettings, ControllerSettingsBuilder};
@@ -37,6 +38,7 @@ pub use runner::{FnObserver, Observer, ObserverError, RunError, Runner, Tick};
 pub use scenario::Scenario;
 pub use stabilizer::{Stabilizer, StabilizerSettings, StabilizerSettingsBuilder};
 pub use state::{Event, State};
+pub use time::tick_time;
 
 pub use jerk_filter;
 pub use stepper;

@@ -10,6 +10,7 @@ use crate::config::Config;
 use crate::plant::Observation;
 use crate::runner::{Observer, ObserverError, Tick};
 use crate::state::State;
+use crate::time::tick_time;
 
 /// What a run is judged by. Units SI; the `--json` output of `headsteer run`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -18,11 +19,15 @@ pub struct Summary {
     pub scenario: String,
     /// `kinematic` or `rapier`.
     pub world: String,
-    /// Simulated duration (s).
+    /// Control ticks run.
+    pub ticks: u64,
+    /// Simulated duration (s): `ticks` control periods ([`crate::tick_time`], exact to the
+    /// tick: `duration_s · 200` is `ticks` at 5 ms).
     pub duration_s: f64,
     /// Steps executed.
     pub steps: usize,
-    /// Time between successive touch-downs (the first from the start) (s).
+    /// Time between successive touch-downs (the first from the start) (s), a whole number of
+    /// ticks each.
     pub step_durations_s: Vec<f64>,
     /// Waist yaw turned, unwrapped (rad).
     pub turned_rad: f64,
@@ -84,7 +89,10 @@ struct Previous {
 pub struct Recorder {
     summary: Summary,
     last: Previous,
-    last_touchdown: f64,
+    /// Tick of the last touch-down (or the start).
+    last_touchdown: u64,
+    /// Control period (s).
+    dt: f64,
     limits: Vec<(f64, f64)>,
     sole: (f64, f64),
     start_base: Vector2<f64>,
@@ -109,7 +117,8 @@ impl Recorder {
             summary: Summary {
                 scenario: scenario.to_string(),
                 world: start.world.to_string(),
-                duration_s: 0.0,
+                ticks: s.tick,
+                duration_s: s.time,
                 steps: 0,
                 step_durations_s: Vec::new(),
                 turned_rad: 0.0,
@@ -133,7 +142,8 @@ impl Recorder {
                 failures: 0,
             },
             last: Previous { base: s.base, steps: s.steps, feet: s.feet, support: s.support },
-            last_touchdown: 0.0,
+            last_touchdown: s.tick,
+            dt: config.controller.dt,
             limits: model.joints().iter().map(|j| (j.limits.lower, j.limits.upper)).collect(),
             sole: (feet.length, feet.width),
             start_base: s.base.translation.vector.xy(),
@@ -176,11 +186,12 @@ impl Recorder {
     fn visit(&mut self, s: &State, base: &Pose, com: &Vector3<f64>, feet: &Feet) {
         let m = &mut self.summary;
         let prev = &self.last;
+        m.ticks = s.tick;
         m.duration_s = s.time;
         m.turned_rad += wrap_angle(yaw(base) - yaw(&prev.base));
         if s.steps > prev.steps {
-            m.step_durations_s.push(s.time - self.last_touchdown);
-            self.last_touchdown = s.time;
+            m.step_durations_s.push(tick_time(s.tick - self.last_touchdown, self.dt));
+            self.last_touchdown = s.tick;
         }
         // A supporting foot must not move: both in double support, the stance foot else.
         let moved = |a: &FootPose, b: &FootPose| (a.position - b.position).norm();

@@ -88,10 +88,13 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 
 /// A model error; its `Config` variant is a [`ConfigError`].
 pub fn model(e: wbik::ModelError) -> PyErr {
-    match e {
-        wbik::ModelError::Config(_) => ConfigError::new_err(e.to_string()),
-        _ => ModelError::new_err(e.to_string()),
-    }
+    use wbik::ModelError as E;
+    let config = match &e {
+        E::Config(_) => true,
+        E::InFile { error, .. } => matches!(**error, E::Config(_)),
+        _ => false,
+    };
+    if config { ConfigError::new_err(e.to_string()) } else { ModelError::new_err(e.to_string()) }
 }
 
 /// Any error met while reading or checking a robot config.
@@ -148,7 +151,9 @@ pub fn controller(e: controller::ControllerError) -> PyErr {
         E::Ik(i) => ik(i),
         E::Filter(f) => filter(f),
         E::Preview(p) => preview(p),
-        E::Stepper(_) | E::Config(_) | E::Settings(_) => ConfigError::new_err(e.to_string()),
+        E::Stepper(_) | E::Config(_) | E::Settings(_) | E::InFile { .. } => {
+            ConfigError::new_err(e.to_string())
+        }
         E::Command(_) => pyo3::exceptions::PyValueError::new_err(e.to_string()),
         E::Scenario(_) => ScenarioError::new_err(e.to_string()),
     }

@@ -264,7 +264,12 @@ impl<W: Write + Seek> Logger<W> {
                 ),
                 Event::StepPlanned { footsteps, .. } if !footsteps.is_empty() => (
                     Level::Info,
-                    format!("planned {} step(s), {} in all", footsteps.len(), tick.planned.len()),
+                    format!(
+                        "planned {} {}, {} in all",
+                        footsteps.len(),
+                        if footsteps.len() == 1 { "step" } else { "steps" },
+                        tick.planned.len()
+                    ),
                 ),
                 Event::Touchdown { step, footstep: f } => (
                     Level::Info,

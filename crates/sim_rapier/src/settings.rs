@@ -229,8 +229,8 @@ impl SimSettings {
             default_gains: Option<TomlGains>,
             gains: Option<Vec<TomlRule>>,
         }
-        let file: File =
-            toml::from_str(text).map_err(|e| SimError::Settings(format!("config TOML: {e}")))?;
+        let file: File = toml::from_str(text)
+            .map_err(|e| SimError::Settings(format!("config: {}", toml_message(&e, text))))?;
         let mut s = SimSettings::default();
         let Some(sec) = file.simulation else {
             return Ok(s);
@@ -348,5 +348,19 @@ impl SimSettingsBuilder {
     pub fn build(self) -> Result<SimSettings, SimError> {
         self.settings.validate()?;
         Ok(self.settings)
+    }
+}
+
+/// A TOML error on one line: `line L, column C: message` where the parser knows the place.
+fn toml_message(e: &toml::de::Error, text: &str) -> String {
+    let message = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+    match e.span() {
+        Some(span) => {
+            let before = text.get(..span.start).unwrap_or(text);
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}: {message}")
+        }
+        None => message,
     }
 }

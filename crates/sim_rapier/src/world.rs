@@ -226,9 +226,17 @@ impl World {
         &self.scene
     }
 
-    /// Simulated time, s.
+    /// Simulated time, s: the physics steps over the step rate when `dt` is the period of a
+    /// whole rate (1 ms: 1000 Hz; one rounding, so the time prints without float noise),
+    /// else steps × `dt`.
     pub fn time(&self) -> f64 {
-        self.steps as f64 * self.settings.dt
+        let dt = self.settings.dt;
+        let rate = (1.0 / dt).round();
+        if rate >= 1.0 && rate.is_finite() && (1.0 / rate - dt).abs() <= 4.0 * f64::EPSILON * dt {
+            self.steps as f64 / rate
+        } else {
+            self.steps as f64 * dt
+        }
     }
 
     /// The measurement of the last control period (at construction: the initial state, with
@@ -447,8 +455,9 @@ impl World {
 
     /// Fills the measurement from the state after the last physics step.
     fn measure(&mut self) {
+        let time = self.time();
         let m = &mut self.measurement;
-        m.time = self.steps as f64 * self.settings.dt;
+        m.time = time;
         if let Some(mb) = self.physics.multibody_joints.get_multibody(self.robot.multibody) {
             let v = mb.generalized_velocity();
             for (j, jd) in self.desc.joints.iter().enumerate() {

@@ -344,9 +344,8 @@ impl StepperParams {
     /// names, with angles in degrees under `yaw_limit_deg`, `lean_limit_deg`, `max_step_yaw_deg`,
     /// `rotation_done_yaw_deg` and `turn_rate_settled_deg` (°/s). Other tables belong to other crates and are ignored.
     pub fn from_toml_str(text: &str) -> Result<StepperParams, StepperError> {
-        let view: ConfigView = toml::from_str(text).map_err(|e| {
-            StepperError::Config(e.message().lines().next().unwrap_or("invalid TOML").to_string())
-        })?;
+        let view: ConfigView =
+            toml::from_str(text).map_err(|e| StepperError::Config(toml_message(&e, text)))?;
         let s = view
             .stepping
             .ok_or_else(|| StepperError::Config("missing [stepping] table".to_string()))?;
@@ -441,4 +440,18 @@ struct SteppingTable {
 struct FeetTable {
     length: Option<f64>,
     width: Option<f64>,
+}
+
+/// A TOML error on one line: `line L, column C: message` where the parser knows the place.
+fn toml_message(e: &toml::de::Error, text: &str) -> String {
+    let message = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+    match e.span() {
+        Some(span) => {
+            let before = text.get(..span.start).unwrap_or(text);
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}: {message}")
+        }
+        None => message,
+    }
 }

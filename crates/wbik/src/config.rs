@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use zmp_preview::Foot;
 
-use crate::error::ModelError;
+use crate::error::{ModelError, toml_message};
 use crate::kinematics::Data;
 use crate::model::{FrameId, Model, Pose};
 
@@ -88,9 +88,8 @@ pub struct RobotConfig {
 impl RobotConfig {
     /// Parses config text; a relative `urdf` path is resolved against `base_dir`.
     pub fn from_toml_str(text: &str, base_dir: Option<&Path>) -> Result<RobotConfig, ModelError> {
-        let raw: RawConfig = toml::from_str(text).map_err(|e| {
-            ModelError::Config(e.message().lines().next().unwrap_or("invalid TOML").to_string())
-        })?;
+        let raw: RawConfig =
+            toml::from_str(text).map_err(|e| ModelError::Config(toml_message(&e, text)))?;
         let urdf = match base_dir {
             Some(d) if raw.urdf.is_relative() => d.join(&raw.urdf),
             _ => raw.urdf,
@@ -127,7 +126,7 @@ impl RobotConfig {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path)
             .map_err(|e| ModelError::Io { path: path.to_path_buf(), reason: e.to_string() })?;
-        RobotConfig::from_toml_str(&text, path.parent())
+        RobotConfig::from_toml_str(&text, path.parent()).map_err(|e| e.in_file(path))
     }
 
     /// Checks the config against a model: frames exist, the base frame is the root, and the
@@ -243,10 +242,11 @@ pub struct Robot {
 impl Robot {
     /// Loads a robot from its config file; the URDF path is taken from the config.
     pub fn load(config_path: impl AsRef<Path>) -> Result<Robot, ModelError> {
-        let config = RobotConfig::from_file(config_path)?;
+        let config = RobotConfig::from_file(&config_path)?;
         let urdf = std::fs::read_to_string(&config.urdf)
             .map_err(|e| ModelError::Io { path: config.urdf.clone(), reason: e.to_string() })?;
-        Robot::from_parts(&urdf, config)
+        let urdf_path = config.urdf.clone();
+        Robot::from_files(&urdf, &urdf_path, config, config_path.as_ref())
     }
 
     /// Loads a robot from a URDF file and a config file (the config's own `urdf` entry is
@@ -255,12 +255,25 @@ impl Robot {
         urdf_path: impl AsRef<Path>,
         config_path: impl AsRef<Path>,
     ) -> Result<Robot, ModelError> {
-        let mut config = RobotConfig::from_file(config_path)?;
+        let mut config = RobotConfig::from_file(&config_path)?;
         let path = urdf_path.as_ref();
         let urdf = std::fs::read_to_string(path)
             .map_err(|e| ModelError::Io { path: path.to_path_buf(), reason: e.to_string() })?;
         config.urdf = path.to_path_buf();
-        Robot::from_parts(&urdf, config)
+        Robot::from_files(&urdf, path, config, config_path.as_ref())
+    }
+
+    /// As [`Robot::from_parts`], errors named by the file they are in: the URDF's (parse
+    /// errors with their line and column) or the config's (frames, limits).
+    fn from_files(
+        urdf: &str,
+        urdf_path: &Path,
+        config: RobotConfig,
+        config_path: &Path,
+    ) -> Result<Robot, ModelError> {
+        let model = Model::from_urdf_str(urdf).map_err(|e| e.in_file(urdf_path))?;
+        config.validate(&model).map_err(|e| e.in_file(config_path))?;
+        Ok(Robot { model, config, urdf: urdf.to_string() })
     }
 
     /// Builds a robot from URDF text and a parsed config.

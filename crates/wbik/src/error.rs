@@ -103,4 +103,47 @@ pub enum ModelError {
     /// An invalid robot config.
     #[error("config: {0}")]
     Config(String),
+    /// An error in a file (a URDF or a robot config): the file, then the error, which names
+    /// the line and column where the parser knows them.
+    #[error("{}: {error}", path.display())]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong in it.
+        error: Box<ModelError>,
+    },
+}
+
+impl ModelError {
+    /// This error, said to be in the file `path` (an I/O error names its file already).
+    pub fn in_file(self, path: &std::path::Path) -> ModelError {
+        match self {
+            e @ (ModelError::Io { .. } | ModelError::InFile { .. }) => e,
+            e => ModelError::InFile { path: path.to_path_buf(), error: Box::new(e) },
+        }
+    }
+}
+
+/// Line and column (from 1) of byte `offset` in `text`; columns count characters.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// A TOML error on one line: `line L, column C: message` where the parser knows the place.
+pub fn toml_message(e: &toml::de::Error, text: &str) -> String {
+    let message = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+    match e.span() {
+        Some(span) => {
+            let (line, column) = line_column(text, span.start);
+            format!("line {line}, column {column}: {message}")
+        }
+        None => message,
+    }
 }

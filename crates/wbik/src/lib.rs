@@ -16,7 +16,7 @@ pub mod builtin;
 pub mod ik;
 
 pub use config::{FeetConfig, FrameNames, IkLimitDeg, Robot, RobotConfig};
-pub use error::ModelError;
+pub use error::{ModelError, line_column, toml_message};
 pub use kinematics::Data;
 pub use model::{Body, Frame, FrameId, Joint, JointKind, JointLimits, Model, Pose};
 /// Left or right foot: the workspace's one foot type (from `zmp_preview`).

@@ -204,8 +204,12 @@ impl Model {
     /// parent-before-child order closest to the file's.
     pub fn from_urdf_str(text: &str) -> Result<Model, ModelError> {
         let robot = urdf_rs::read_from_string(text).map_err(|e| {
-            let msg = e.to_string();
-            ModelError::Urdf(msg.lines().next().unwrap_or("unreadable XML").to_string())
+            // urdf-rs parses a rewritten copy of the text and knows no place in the file: find
+            // the first XML error in the text itself, with its line and column.
+            ModelError::Urdf(xml_error_at(text).unwrap_or_else(|| {
+                let msg = e.to_string();
+                msg.split_whitespace().collect::<Vec<_>>().join(" ")
+            }))
         })?;
         Model::from_urdf(&robot)
     }
@@ -484,4 +488,22 @@ fn joint_limits(j: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimits, Mode
     }
     // URDF uses 0 for "not given"; a zero speed limit would freeze the joint, so read it as none.
     Ok(JointLimits { lower, upper, velocity: pos_inf(l.velocity), effort: pos_inf(l.effort) })
+}
+
+/// The first XML syntax error of `text` as `line L, column C: message` (xml-rs), if any.
+fn xml_error_at(text: &str) -> Option<String> {
+    use xml::common::Position;
+    let reader = xml::reader::EventReader::new(text.as_bytes());
+    for event in reader {
+        match event {
+            Ok(xml::reader::XmlEvent::EndDocument) => return None,
+            Ok(_) => {}
+            Err(e) => {
+                let p = e.position();
+                let msg = e.msg().split_whitespace().collect::<Vec<_>>().join(" ");
+                return Some(format!("line {}, column {}: {msg}", p.row + 1, p.column + 1));
+            }
+        }
+    }
+    None
 }
