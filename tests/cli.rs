@@ -158,6 +158,100 @@ fn bad_input_is_one_line_and_non_zero() {
     );
 }
 
+/// The exit code and the one stderr line of a failing command.
+fn failure(args: &[&str]) -> (Option<i32>, String) {
+    let out = headsteer(args);
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim().lines().count(), 1, "{args:?}: one line: {err}");
+    (out.status.code(), err.trim().to_string())
+}
+
+#[test]
+fn parse_errors_name_the_file_and_the_line_and_column() {
+    let dir = std::env::temp_dir().join(format!("headsteer-cli-where-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let models = concat!(env!("CARGO_MANIFEST_DIR"), "/models/hrp2c");
+    let urdf = format!("{models}/hrp2c.urdf");
+    let good = std::fs::read_to_string(format!("{models}/hrp2c.toml"))
+        .unwrap()
+        .replace("urdf = \"hrp2c.urdf\"", &format!("urdf = {urdf:?}"));
+    let run = |cfg: &std::path::Path, extra: &[&str]| {
+        let mut args = vec!["run", "--scenario", "turn-on-spot", "--config", cfg.to_str().unwrap()];
+        args.extend(extra);
+        failure(&args)
+    };
+
+    // TOML syntax: the file, then line:column of the unclosed table (line 1, after `[stepping`).
+    let cfg = dir.join("syntax.toml");
+    std::fs::write(&cfg, format!("[stepping\n{good}")).unwrap();
+    let (code, err) = run(&cfg, &[]);
+    assert_eq!(code, Some(1));
+    assert!(err.starts_with(&format!("headsteer: {}: ", cfg.display())), "{err}");
+    assert!(err.contains("line 1, column 10") && err.contains("unclosed table"), "{err}");
+
+    // An unknown key in [simulation] is caught at load in the kinematic world too (the
+    // default of `run`), on one line, with its place: the line after the section header.
+    let header = good.lines().position(|l| l.starts_with("[simulation]")).unwrap() + 1;
+    let cfg = dir.join("sim-key.toml");
+    std::fs::write(&cfg, good.replacen("[simulation]", "[simulation]\nbogus_key = 1", 1)).unwrap();
+    for world in ["kinematic", "rapier"] {
+        let (code, err) = run(&cfg, &["--world", world]);
+        assert_eq!(code, Some(1), "{world}");
+        assert!(err.contains(&cfg.display().to_string()), "{err}");
+        assert!(err.contains(&format!("line {}, column 1", header + 1)), "{world}: {err}");
+        assert!(err.contains("bogus_key"), "{err}");
+    }
+    // The same for `model`, which runs no world at all.
+    let (code, err) = failure(&["model", "--config", cfg.to_str().unwrap()]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("bogus_key"), "{err}");
+
+    // An unknown key in [controller]: its file and place.
+    let cfg = dir.join("ctl-key.toml");
+    std::fs::write(&cfg, format!("{good}\n[controller]\ndt = 0.005\nbogus = 2\n")).unwrap();
+    let line = good.lines().count() + 4;
+    let (code, err) = run(&cfg, &[]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains(&cfg.display().to_string()), "{err}");
+    assert!(err.contains(&format!("line {line}, column 1: unknown field `bogus`")), "{err}");
+
+    // URDF: the file, then the XML error's line and column.
+    let cfg = dir.join("good.toml");
+    std::fs::write(&cfg, &good).unwrap();
+    for (name, text, place) in [
+        ("empty.urdf", "", "line 1, column 1"),
+        ("unclosed.urdf", "<robot name=\"x\">\n  <link name=\"a\">\n</robot>\n", "line 3, column "),
+    ] {
+        let bad = dir.join(name);
+        std::fs::write(&bad, text).unwrap();
+        let (code, err) = run(&cfg, &["--model", bad.to_str().unwrap()]);
+        assert_eq!(code, Some(1), "{name}");
+        assert!(err.starts_with(&format!("headsteer: {}: invalid URDF: ", bad.display())), "{err}");
+        assert!(err.contains(place), "{name}: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn model_without_config_exits_1_and_usage_errors_exit_2() {
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/models/hrp2c/hrp2c.urdf");
+    for cmd in
+        [&["run", "--scenario", "turn-on-spot"][..], &["model"], &["live", "--duration", "0.1"]]
+    {
+        let mut args = cmd.to_vec();
+        args.extend(["--model", urdf]);
+        let (code, err) = failure(&args);
+        assert_eq!(code, Some(1), "{args:?}");
+        assert!(err.contains("--model") && err.contains("needs --config"), "{err}");
+    }
+    // A command line clap cannot parse (unknown flag, missing value): its usage, exit 2.
+    for args in [&["run", "--no-such-flag"][..], &["run"], &["plot"]] {
+        let out = headsteer(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("Usage:"), "{args:?}");
+    }
+}
+
 #[test]
 fn soak_reports_its_sessions() {
     let out = headsteer(&[
@@ -177,4 +271,12 @@ fn soak_reports_its_sessions() {
     assert!(text.contains("one step size"), "{text}");
     assert!(text.contains("seed      5:") && text.contains("seed      6:"), "{text}");
     assert!(text.contains("2 sessions, 1 s simulated: 0 falls"), "{text}");
+    // Counts agree with their nouns: never "1 steps", "1 shoves", "1 recoveries".
+    for word in ["steps", "shoves", "recoveries", "sessions", "falls", "ticks"] {
+        for line in text.lines() {
+            let bad = format!(" 1 {word}");
+            assert!(!line.contains(&bad), "'{bad}' in {line}");
+        }
+    }
+    assert!(text.contains("0 recoveries"), "{text}");
 }

@@ -266,3 +266,67 @@ fn bad_arguments_fail_with_one_line() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_second_controller_on_one_prefix_is_refused_naming_the_first() {
+    let p = prefix("second");
+    let dir = temp_dir("live-second");
+    let first = spawn_live(&p, &["--json"]);
+    let mut watch = StateWatch::new(&p);
+    watch.until("the first controller's state", 20 * S, |_| true);
+
+    // The second: refused at once with one line naming the first's process; its log is not
+    // even created.
+    let log = dir.join("second.mcap");
+    let second = spawn_live(&p, &["--duration", "5", "--log", log.to_str().unwrap()]);
+    let out = wait_output(second, 20 * S);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    assert!(err.contains(&format!("pid {}", first.id())), "names the first: {err}");
+    assert!(err.contains(&format!("{p}/state")) && err.contains("--prefix"), "{err}");
+    assert!(!log.exists());
+    // The first kept running meanwhile.
+    let before = watch.until("a state after the refusal", 10 * S, |_| true).tick;
+    watch.until("the first to go on", 10 * S, |s| s.tick > before + 20);
+
+    // Another prefix is free.
+    let other = spawn_live(&format!("{p}-b"), &["--duration", "0.2", "--json"]);
+    assert_eq!(report(&wait_output(other, 30 * S))["ticks"], 40);
+
+    // A first controller killed without cleaning up blocks nothing: its node is dead.
+    let mut first = first;
+    first.kill().unwrap();
+    first.wait().unwrap();
+    let third = spawn_live(&p, &["--duration", "0.2", "--json"]);
+    assert_eq!(report(&wait_output(third, 30 * S))["ticks"], 40);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_keyboard_warns_when_no_controller_listens() {
+    let p = prefix("nolisten");
+    let keys = Keyboard::spawn(&p);
+    std::thread::sleep(Duration::from_millis(700));
+    let out = keys.close();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("warning: nothing subscribes to {p}/input"))
+            && err.contains("headsteer live"),
+        "{err}"
+    );
+
+    // With a controller listening: no warning, the subscriber is announced.
+    let live = spawn_live(&p, &["--duration", "30", "--json"]);
+    let mut watch = StateWatch::new(&p);
+    watch.until("the controller's state", 20 * S, |_| true);
+    let keys = Keyboard::spawn(&p);
+    std::thread::sleep(Duration::from_millis(300));
+    let out = keys.close();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("warning"), "{err}");
+    assert!(err.contains(&format!("1 subscriber listening on {p}/input")), "{err}");
+    signal(&live, "TERM");
+    assert_eq!(report(&wait_output(live, 30 * S))["stopped_by"], "signal");
+}

@@ -230,7 +230,7 @@ impl SimSettings {
             gains: Option<Vec<TomlRule>>,
         }
         let file: File = toml::from_str(text)
-            .map_err(|e| SimError::Settings(format!("config: {}", toml_message(&e, text))))?;
+            .map_err(|e| SimError::Settings(format!("[simulation] {}", toml_message(&e, text))))?;
         let mut s = SimSettings::default();
         let Some(sec) = file.simulation else {
             return Ok(s);
