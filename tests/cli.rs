@@ -49,20 +49,21 @@ fn printed_numbers<'a>(text: &'a str, key: &str) -> Vec<&'a str> {
     rest[..end].trim_matches(['[', ']']).split(',').filter(|n| !n.is_empty()).collect()
 }
 
-/// Times are whole ticks of 5 ms: `t · 200` is an integer (the tick count for the duration),
-/// and the printed decimal has at most three places (no float noise).
+/// Times are whole ticks of 5 ms: each is exactly `n / 200` for a whole `n` (the tick count
+/// for the duration), and the printed decimal has at most three places (no float noise).
 fn assert_tick_exact(text: &str, v: &serde_json::Value) {
     let ticks = v["ticks"].as_u64().expect("ticks");
     let d = v["duration_s"].as_f64().unwrap();
-    assert_eq!(d * 200.0, ticks as f64, "duration_s {d} is not {ticks} ticks");
+    assert_eq!(d.to_bits(), (ticks as f64 / 200.0).to_bits(), "duration_s {d}: not {ticks} ticks");
     let steps: Vec<f64> =
         v["step_durations_s"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
-    let mut sum_ticks = 0.0;
+    let mut sum_ticks = 0;
     for s in &steps {
-        assert_eq!((s * 200.0).fract(), 0.0, "step duration {s} is not whole ticks");
-        sum_ticks += s * 200.0;
+        let n = (s * 200.0).round();
+        assert_eq!(s.to_bits(), (n / 200.0).to_bits(), "step duration {s}: not whole ticks");
+        sum_ticks += n as u64;
     }
-    assert!(sum_ticks <= ticks as f64);
+    assert!(sum_ticks <= ticks);
     let mut printed = printed_numbers(text, "duration_s");
     printed.extend(printed_numbers(text, "step_durations_s"));
     assert_eq!(printed.len(), steps.len() + 1, "{text}");

@@ -21,8 +21,8 @@ pub struct Summary {
     pub world: String,
     /// Control ticks run.
     pub ticks: u64,
-    /// Simulated duration (s): `ticks` control periods ([`crate::tick_time`], exact to the
-    /// tick: `duration_s · 200` is `ticks` at 5 ms).
+    /// Simulated duration (s): `ticks` control periods ([`crate::tick_time`]: at 5 ms the
+    /// double nearest `ticks / 200`, printed without float noise).
     pub duration_s: f64,
     /// Steps executed.
     pub steps: usize,

@@ -27,7 +27,8 @@ mod tests {
             let exact = format!("{}.{:03}", ticks / 200, (ticks % 200) * 5);
             let parsed: f64 = exact.parse().unwrap();
             assert_eq!(t.to_bits(), parsed.to_bits(), "{ticks} ticks: {t} vs {exact}");
-            assert_eq!(t * 200.0, ticks as f64, "{ticks}");
+            // Back to the count: within an ulp (0.035 · 200 is 7.000000000000001 in f64).
+            assert_eq!((t * 200.0).round(), ticks as f64, "{ticks}");
         }
         // A running sum of 5 ms drifts off the exact decimal: this is what is avoided.
         let sum: f64 = (0..8400).map(|_| 0.005).sum();
