@@ -165,6 +165,23 @@ fn a_figure_of_constant_data_is_skipped_and_said_so() {
     assert!(err.contains("fig3a_yaw_filter not drawn: the yaw command is 0.000"), "{err}");
 }
 
+#[test]
+fn a_robot_that_stands_still_has_no_paths_to_draw() {
+    let log = recorded_script("still", "0, 0,0,0, 0,0,0\n2, 0,0,0, 0,0,0\n");
+    let plotted = plot_file(&log, dir("still").join("figs")).unwrap();
+    let skipped: Vec<&str> = plotted.skipped.iter().map(|(f, _)| *f).collect();
+    for stem in ["fig3a_yaw_filter", "fig3bc_top_view", "fig5b_paths"] {
+        assert!(skipped.contains(&stem), "{stem} drawn: {:?}", plotted.skipped);
+    }
+    let (_, why) = plotted.skipped.iter().find(|(f, _)| *f == "fig5b_paths").unwrap();
+    assert!(why.contains("stayed within 0.0 mm"), "{why}");
+    // Whatever is skipped is not on disk; whatever is drawn is.
+    for (stem, _, _) in FIGURES {
+        let png = dir("still").join("figs").join(format!("{stem}.png"));
+        assert_eq!(png.exists(), !skipped.contains(&stem), "{stem}");
+    }
+}
+
 fn check_png_or_svg(f: &Path) {
     if f.extension().is_some_and(|e| e == "png") {
         check_png(f);

@@ -151,10 +151,13 @@ fn first_steps(log: &LogFile, n: u64, after: f64) -> usize {
     })
 }
 
-/// Why a top view of the head's path is not drawn: the head never moved over the ground.
+/// Why a top view of the head's path is not drawn: its ground projection stayed within 5 mm
+/// (a dot at the scale of the feet; `look-under-table` moves it about a millimetre).
 fn still_head(head: &[(f64, f64)]) -> Option<String> {
     let moved = span(head.iter().map(|p| p.0)).max(span(head.iter().map(|p| p.1)));
-    (moved <= 1e-9).then(|| "the head's ground projection never moved: no path to show".into())
+    (moved < 0.005).then(|| {
+        format!("the head's ground projection stayed within {:.1} mm: no path to show", moved * 1e3)
+    })
 }
 
 pub(super) fn fig3bc(d: &RunData, log: &LogFile) -> Figure {
@@ -168,8 +171,9 @@ pub(super) fn fig3bc(d: &RunData, log: &LogFile) -> Figure {
     let triggers: Vec<usize> = d.triggers.iter().copied().filter(|&k| k < end).collect();
     let mut circles = vec![circle(feet_centre(&log.states[0]), r)];
     circles.extend(triggers.iter().map(|&k| circle(feet_centre(&log.states[k]), r)));
+    let at = if triggers.is_empty() { "at the start" } else { "at the start and at each trigger" };
     series.push(Series {
-        label: format!("safe circle (r = {r:.2} m) at the start and at each trigger"),
+        label: format!("safe circle (r = {r:.2} m) {at}"),
         color: C_ORANGE,
         width: 2,
         stroke: Stroke::Dashed,
