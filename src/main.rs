@@ -19,7 +19,8 @@
 //! - `headsteer mouse [--keyboard | --evdev [DEVICE] | --spacenavd [SOCKET]] [--config TOML]
 //!   [--prefix NAME]`: publish a 3D mouse or the keyboard to `headsteer live`.
 //!
-//! Errors print one line on stderr and exit with status 1.
+//! Errors print one line on stderr and exit with status 1; a command line clap cannot parse
+//! prints its usage and exits with 2.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};

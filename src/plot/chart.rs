@@ -95,6 +95,9 @@ fn ranges(chart: &Chart, w: f64, h: f64) -> (Range<f64>, Range<f64>) {
     (cx - hw..cx + hw, cy - hh + lift.min(hh * 0.35)..cy + hh + lift.min(hh * 0.35))
 }
 
+/// A point in backend pixels (legend swatches).
+type Px = (i32, i32);
+
 pub(super) fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &Chart,
@@ -146,7 +149,7 @@ pub(super) fn draw<DB: DrawingBackend>(
         let (color, stroke, width) = (s.color, s.stroke, s.width);
         anno.label(s.label.as_str()).legend(move |(x, y)| {
             let line = color.stroke_width(3);
-            let (dot, first, second): (u32, Vec<(i32, i32)>, Vec<(i32, i32)>) = match stroke {
+            let (dot, first, second): (u32, Vec<Px>, Vec<Px>) = match stroke {
                 Stroke::Dots => (width, vec![], vec![]),
                 Stroke::Dashed => (0, vec![(0, 0), (9, 0)], vec![(15, 0), (24, 0)]),
                 Stroke::Solid => (0, vec![(0, 0), (24, 0)], vec![]),
