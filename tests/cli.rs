@@ -30,16 +30,57 @@ fn run_prints_one_json_object() {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     assert_eq!(v["scenario"], "look-under-table");
+    assert_tick_exact(&text, &v);
+    // The scenario's length, from its script (scenarios/look-under-table.csv ends at 9.5 s).
+    assert_eq!(v["ticks"].as_u64(), Some(1900), "9.5 s at 5 ms");
     assert_eq!(v["world"], "kinematic");
     assert!(v["com_height_drop_m"].as_f64().unwrap() >= 0.12);
+}
+
+/// The numbers printed after `"key":` in JSON text (a number or an array of numbers).
+fn printed_numbers<'a>(text: &'a str, key: &str) -> Vec<&'a str> {
+    let at = text.find(&format!("\"{key}\":")).unwrap_or_else(|| panic!("no {key} in {text}"));
+    let rest = &text[at + key.len() + 3..];
+    let end = if rest.starts_with('[') {
+        rest.find(']').unwrap() + 1
+    } else {
+        rest.find([',', '}']).unwrap()
+    };
+    rest[..end].trim_matches(['[', ']']).split(',').filter(|n| !n.is_empty()).collect()
+}
+
+/// Times are whole ticks of 5 ms: each is exactly `n / 200` for a whole `n` (the tick count
+/// for the duration), and the printed decimal has at most three places (no float noise).
+fn assert_tick_exact(text: &str, v: &serde_json::Value) {
+    let ticks = v["ticks"].as_u64().expect("ticks");
+    let d = v["duration_s"].as_f64().unwrap();
+    assert_eq!(d.to_bits(), (ticks as f64 / 200.0).to_bits(), "duration_s {d}: not {ticks} ticks");
+    let steps: Vec<f64> =
+        v["step_durations_s"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let mut sum_ticks = 0;
+    for s in &steps {
+        let n = (s * 200.0).round();
+        assert_eq!(s.to_bits(), (n / 200.0).to_bits(), "step duration {s}: not whole ticks");
+        sum_ticks += n as u64;
+    }
+    assert!(sum_ticks <= ticks);
+    let mut printed = printed_numbers(text, "duration_s");
+    printed.extend(printed_numbers(text, "step_durations_s"));
+    assert_eq!(printed.len(), steps.len() + 1, "{text}");
+    for n in printed {
+        let decimals = n.split_once('.').map_or(0, |(_, f)| f.len());
+        assert!(decimals <= 3, "float noise in {n}: {text}");
+    }
 }
 
 #[test]
 fn run_events_prints_one_line_per_event_beside_the_json() {
     let out = headsteer(&["run", "--scenario", "turn-on-spot", "--json", "--events"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value =
-        serde_json::from_str(String::from_utf8(out.stdout).unwrap().trim()).unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_str(text.trim()).unwrap();
+    assert!(v["steps"].as_u64().unwrap() >= 2);
+    assert_tick_exact(&text, &v);
     let events = String::from_utf8(out.stderr).unwrap();
     let touchdowns: Vec<&str> = events.lines().filter(|l| l.contains(" touchdown ")).collect();
     // A second route: the recorder's step count.
@@ -118,6 +159,100 @@ fn bad_input_is_one_line_and_non_zero() {
     );
 }
 
+/// The exit code and the one stderr line of a failing command.
+fn failure(args: &[&str]) -> (Option<i32>, String) {
+    let out = headsteer(args);
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim().lines().count(), 1, "{args:?}: one line: {err}");
+    (out.status.code(), err.trim().to_string())
+}
+
+#[test]
+fn parse_errors_name_the_file_and_the_line_and_column() {
+    let dir = std::env::temp_dir().join(format!("headsteer-cli-where-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let models = concat!(env!("CARGO_MANIFEST_DIR"), "/models/hrp2c");
+    let urdf = format!("{models}/hrp2c.urdf");
+    let good = std::fs::read_to_string(format!("{models}/hrp2c.toml"))
+        .unwrap()
+        .replace("urdf = \"hrp2c.urdf\"", &format!("urdf = {urdf:?}"));
+    let run = |cfg: &std::path::Path, extra: &[&str]| {
+        let mut args = vec!["run", "--scenario", "turn-on-spot", "--config", cfg.to_str().unwrap()];
+        args.extend(extra);
+        failure(&args)
+    };
+
+    // TOML syntax: the file, then line:column of the unclosed table (line 1, after `[stepping`).
+    let cfg = dir.join("syntax.toml");
+    std::fs::write(&cfg, format!("[stepping\n{good}")).unwrap();
+    let (code, err) = run(&cfg, &[]);
+    assert_eq!(code, Some(1));
+    assert!(err.starts_with(&format!("headsteer: {}: ", cfg.display())), "{err}");
+    assert!(err.contains("line 1, column 10") && err.contains("unclosed table"), "{err}");
+
+    // An unknown key in [simulation] is caught at load in the kinematic world too (the
+    // default of `run`), on one line, with its place: the line after the section header.
+    let header = good.lines().position(|l| l.starts_with("[simulation]")).unwrap() + 1;
+    let cfg = dir.join("sim-key.toml");
+    std::fs::write(&cfg, good.replacen("[simulation]", "[simulation]\nbogus_key = 1", 1)).unwrap();
+    for world in ["kinematic", "rapier"] {
+        let (code, err) = run(&cfg, &["--world", world]);
+        assert_eq!(code, Some(1), "{world}");
+        assert!(err.contains(&cfg.display().to_string()), "{err}");
+        assert!(err.contains(&format!("line {}, column 1", header + 1)), "{world}: {err}");
+        assert!(err.contains("bogus_key"), "{err}");
+    }
+    // The same for `model`, which runs no world at all.
+    let (code, err) = failure(&["model", "--config", cfg.to_str().unwrap()]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("bogus_key"), "{err}");
+
+    // An unknown key in [controller]: its file and place.
+    let cfg = dir.join("ctl-key.toml");
+    std::fs::write(&cfg, format!("{good}\n[controller]\ndt = 0.005\nbogus = 2\n")).unwrap();
+    let line = good.lines().count() + 4;
+    let (code, err) = run(&cfg, &[]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains(&cfg.display().to_string()), "{err}");
+    assert!(err.contains(&format!("line {line}, column 1: unknown field `bogus`")), "{err}");
+
+    // URDF: the file, then the XML error's line and column.
+    let cfg = dir.join("good.toml");
+    std::fs::write(&cfg, &good).unwrap();
+    for (name, text, place) in [
+        ("empty.urdf", "", "line 1, column 1"),
+        ("unclosed.urdf", "<robot name=\"x\">\n  <link name=\"a\">\n</robot>\n", "line 3, column "),
+    ] {
+        let bad = dir.join(name);
+        std::fs::write(&bad, text).unwrap();
+        let (code, err) = run(&cfg, &["--model", bad.to_str().unwrap()]);
+        assert_eq!(code, Some(1), "{name}");
+        assert!(err.starts_with(&format!("headsteer: {}: invalid URDF: ", bad.display())), "{err}");
+        assert!(err.contains(place), "{name}: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn model_without_config_exits_1_and_usage_errors_exit_2() {
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/models/hrp2c/hrp2c.urdf");
+    for cmd in
+        [&["run", "--scenario", "turn-on-spot"][..], &["model"], &["live", "--duration", "0.1"]]
+    {
+        let mut args = cmd.to_vec();
+        args.extend(["--model", urdf]);
+        let (code, err) = failure(&args);
+        assert_eq!(code, Some(1), "{args:?}");
+        assert!(err.contains("--model") && err.contains("needs --config"), "{err}");
+    }
+    // A command line clap cannot parse (unknown flag, missing value): its usage, exit 2.
+    for args in [&["run", "--no-such-flag"][..], &["run"], &["plot"]] {
+        let out = headsteer(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("Usage:"), "{args:?}");
+    }
+}
+
 #[test]
 fn soak_reports_its_sessions() {
     let out = headsteer(&[
@@ -137,4 +272,12 @@ fn soak_reports_its_sessions() {
     assert!(text.contains("one step size"), "{text}");
     assert!(text.contains("seed      5:") && text.contains("seed      6:"), "{text}");
     assert!(text.contains("2 sessions, 1 s simulated: 0 falls"), "{text}");
+    // Counts agree with their nouns: never "1 steps", "1 shoves", "1 recoveries".
+    for word in ["steps", "shoves", "recoveries", "sessions", "falls", "ticks"] {
+        for line in text.lines() {
+            let bad = format!(" 1 {word}");
+            assert!(!line.contains(&bad), "'{bad}' in {line}");
+        }
+    }
+    assert!(text.contains("0 recoveries"), "{text}");
 }
