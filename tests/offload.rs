@@ -17,7 +17,7 @@ fn runner() -> Runner<Kinematic> {
 
 /// A turn: steps, so footsteps are planned on the way.
 fn commands() -> Vec<headsteer::Command> {
-    let script = "# yaw left\n0, 0,0,0, 0,0,0\n0.2, 0,0,0, 0,0,1\n4, 0,0,0, 0,0,1\n";
+    let script = "# yaw left\n0, 0,0,0, 0,0,0\n0.2, 0,0,0, 0,0,1\n6, 0,0,0, 0,0,1\n";
     Scenario::parse("turn", script).unwrap().commands(0.005)
 }
 
