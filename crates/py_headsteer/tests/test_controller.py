@@ -51,7 +51,7 @@ def test_bad_commands_are_refused_and_the_robot_stands():
     assert np.all(np.isfinite(s["q"]))
     assert np.abs(s["com"] - start["com"]).max() < 1e-3
     assert [e["kind"] for e in s["events"]] == ["command_refused"]
-    assert "outside [-1, 1]" in s["events"][0]["message"]
+    assert s["events"][0]["message"] == "command refused: axis pitch is inf"
     with pytest.raises(ValueError, match=r"\(6,\)"):
         ctl.tick(np.zeros(5))
     with pytest.raises(TypeError):

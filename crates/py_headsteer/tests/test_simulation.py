@@ -66,7 +66,7 @@ def test_shapes_and_time(standing):
     }
     for k, s in shapes.items():
         assert out[k].shape == s, k
-    assert set(out) == set(shapes) | {"phase_names", "fell", "fall_time", "fall_reason"}
+    assert set(out) == set(shapes) | {"phase_names", "fell", "fall_time", "fall_reason", "events"}
     assert out["contact"].dtype == np.bool_ and out["steps"].dtype == np.int64
     assert sim.dt == DT and sim.scene == "empty" and sim.target is None and sim.props == []
     assert np.allclose(out["t"], DT * np.arange(1, t + 1), atol=1e-9)
@@ -150,6 +150,10 @@ def test_the_controller_in_the_loop_is_the_kinematic_one(pushed):
     assert np.array_equal(out["com_planned"], ref["com"])
     assert np.array_equal(out["zmp_planned"], ref["zmp"])
     assert np.array_equal(out["steps"], ref["steps"]) and np.array_equal(out["phase"], ref["phase"])
+    # The same events, at the same ticks, and a touchdown where the step count goes up.
+    assert out["events"] == ref["events"]
+    downs = [e["tick"] for e in out["events"] if e["kind"] == "touchdown"]
+    assert downs and downs == list(np.flatnonzero(np.diff(out["steps"]) > 0) + 1)
     # What goes to the world is the controller's joints plus small stabilizer offsets.
     assert np.abs(out["q_command"] - ref["q"]).max() < 0.2
 
