@@ -45,6 +45,7 @@
 //! # Ok::<(), sim_rapier::SimError>(())
 //! ```
 
+pub mod camera;
 mod convert;
 mod error;
 mod measurement;
@@ -53,6 +54,7 @@ mod scene;
 mod settings;
 mod world;
 
+pub use camera::{CameraSettings, CameraSettingsBuilder, Image};
 pub use error::SimError;
 pub use measurement::{Fall, FallReason, FootContact, Measurement};
 pub use scene::{Prop, PropKind, Scene, SceneBuilder};

@@ -11,6 +11,7 @@ use rapier3d::pipeline::{PhysicsWorld, QueryFilter};
 use rapier3d::prelude::RigidBodyBuilder;
 use rapier3d::utils::OrthonormalBasis;
 
+use crate::camera::{self, CameraSettings, Image};
 use crate::convert::{to_iso, to_na, to_pose, to_vec};
 use crate::error::SimError;
 use crate::measurement::{Fall, FallReason, FootContact, Measurement};
@@ -400,6 +401,101 @@ impl World {
             }
         }
         Ok(false)
+    }
+
+    /// Renders what a pinhole camera at `camera` (x forward, y left, z up; see
+    /// [`crate::camera`]) sees into `image` (resized to the settings): one ray a pixel
+    /// against every collider (robot links, props, ground), flat-shaded.
+    pub fn render(
+        &self,
+        camera: &Isometry3<f64>,
+        settings: &CameraSettings,
+        image: &mut Image,
+    ) -> Result<(), SimError> {
+        self.render_excluding(camera, settings, None, image)
+    }
+
+    /// Renders the view of a camera on link `link` (e.g. `head_camera`), its pose that of
+    /// the link: as [`World::render`], but the rigid body carrying the link (the head the
+    /// camera looks out of) is not drawn.
+    pub fn render_link(
+        &self,
+        link: &str,
+        settings: &CameraSettings,
+        image: &mut Image,
+    ) -> Result<(), SimError> {
+        let i = self
+            .desc
+            .link_names
+            .iter()
+            .position(|l| l == link)
+            .ok_or_else(|| SimError::UnknownLink(link.into()))?;
+        let body = self.robot.bodies[self.desc.link_body[i]];
+        let pose = self.link_pose(link)?;
+        self.render_excluding(&pose, settings, Some(body), image)
+    }
+
+    fn render_excluding(
+        &self,
+        camera: &Isometry3<f64>,
+        settings: &CameraSettings,
+        exclude: Option<rapier3d::dynamics::RigidBodyHandle>,
+        image: &mut Image,
+    ) -> Result<(), SimError> {
+        settings.validate()?;
+        let t = camera.translation.vector;
+        let r = camera.rotation.coords;
+        if !t.iter().chain(r.iter()).all(|v| v.is_finite()) {
+            return Err(SimError::NonFinite("camera pose".into()));
+        }
+        image.resize(settings.width, settings.height);
+        let mut filter = QueryFilter::default();
+        if let Some(b) = exclude {
+            filter = filter.exclude_rigid_body(b);
+        }
+        let query = self.physics.query_pipeline_with_filter(filter);
+        let (fx, fy, cx, cy) = settings.intrinsics();
+        let rot = camera.rotation.to_rotation_matrix();
+        let origin = to_vec(&t);
+        let range = settings.range as f32;
+        let w = settings.width as usize;
+        for v in 0..settings.height as usize {
+            // Optical y (down) is the camera's −z; optical x (right) its −y.
+            let b = -((v as f64 + 0.5 - cy) / fy);
+            for u in 0..w {
+                let a = -((u as f64 + 0.5 - cx) / fx);
+                let dir = (rot * Vector3::new(1.0, a, b)).normalize();
+                let ray = Ray::new(origin, to_vec(&dir));
+                let k = v * w + u;
+                let (colour, depth) = match query.cast_ray_and_get_normal(&ray, range, true) {
+                    Some((h, hit)) => {
+                        let n = to_na(hit.normal);
+                        let base = self.base_colour(h, &(t + dir * f64::from(hit.time_of_impact)));
+                        (camera::shade(base, [n.x, n.y, n.z]), hit.time_of_impact)
+                    }
+                    None => (camera::SKY, f32::INFINITY),
+                };
+                image.rgb[3 * k..3 * k + 3].copy_from_slice(&colour);
+                image.depth[k] = depth;
+            }
+        }
+        Ok(())
+    }
+
+    /// The unlit colour of collider `h` at world point `p`.
+    fn base_colour(&self, h: ColliderHandle, p: &Vector3<f64>) -> camera::Rgb {
+        let tag = self.physics.colliders.get(h).map_or(0, |c| c.user_data);
+        match tag & TAG_MASK {
+            TAG_GROUND => {
+                let parity = (p.x.floor() as i64 + p.y.floor() as i64).rem_euclid(2);
+                camera::GROUND[parity as usize]
+            }
+            TAG_PROP => {
+                let i = (tag & !TAG_MASK) as usize;
+                self.scene.props().get(i).map_or(camera::ROBOT, |pr| camera::prop_colour(pr.kind))
+            }
+            _ => camera::ROBOT,
+        }
     }
 
     /// The motors' targets and gains for the next control period, and which joint limits
