@@ -16,7 +16,7 @@ pub mod replay;
 mod run;
 pub mod words;
 
-pub use run::{RunFailure, World, run_scenario, run_scenario_observed};
+pub use run::{RunFailure, World, run_scenario, run_scenario_camera, run_scenario_observed};
 
 pub use controller::{
     AXES, Command, CommandError, Config, Controller, ControllerError, ControllerSettings, Event,
@@ -26,8 +26,8 @@ pub use controller::{
 };
 pub use runlog::{LogError, LogSettings, Logger, RunInfo};
 pub use simulation::{
-    Camera, RapierPlant, Simulation, SimulationError, SimulationSettings, Trajectory,
-    scenario_scene, scenario_scene_name, scene_by_name,
+    Camera, ImageSettings, RapierPlant, Simulation, SimulationError, SimulationSettings,
+    Trajectory, scenario_scene, scenario_scene_name, scene_by_name,
 };
 
 /// The run logs (the `runlog` crate).

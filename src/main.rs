@@ -30,8 +30,8 @@ use clap::{Parser, Subcommand};
 use headsteer::sim::soak;
 use headsteer::words::{count, count_w};
 use headsteer::{
-    Config, ControllerError, FnObserver, Observer, Scenario, SimulationSettings, Summary, Tick,
-    World, plot, replay, run_scenario_observed,
+    Config, ControllerError, FnObserver, ImageSettings, Observer, Scenario, SimulationSettings,
+    Summary, Tick, World, plot, replay, run_scenario_camera,
 };
 use headsteer::{live, mouse};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
@@ -75,6 +75,10 @@ enum Cmd {
         /// Record the run into this MCAP file (opens in Foxglove; `headsteer replay` checks it).
         #[arg(long, value_name = "FILE.mcap")]
         log: Option<PathBuf>,
+        /// Also record the head camera's image (160 × 120 at 10 Hz of sim time, ray cast in
+        /// the Rapier world) as `/camera/head/image` and `/camera/head/calibration`.
+        #[arg(long, requires = "log")]
+        camera: bool,
     },
     /// The demo (also the default): the three scenarios, their logs and figures.
     Demo {
@@ -248,8 +252,20 @@ fn run_one_observed(
     bar: ProgressBar,
     extra: &mut [&mut dyn Observer],
 ) -> CliResult<Summary> {
+    run_one_camera(config, scenario, log, world, None, bar, extra)
+}
+
+fn run_one_camera(
+    config: Config,
+    scenario: &Scenario,
+    log: Option<&Path>,
+    world: World,
+    camera: Option<ImageSettings>,
+    bar: ProgressBar,
+    extra: &mut [&mut dyn Observer],
+) -> CliResult<Summary> {
     let progress = |f: f64| bar.set_position((f * 1000.0) as u64);
-    let summary = run_scenario_observed(config, scenario, world, log, progress, extra)?;
+    let summary = run_scenario_camera(config, scenario, world, log, camera, progress, extra)?;
     bar.finish_and_clear();
     Ok(summary)
 }
@@ -663,10 +679,11 @@ fn main() -> ExitCode {
         Some(Cmd::Model { robot }) => {
             load_config(&robot).and_then(|c| model_summary(&c).map_err(Into::into))
         }
-        Some(Cmd::Run { scenario, world, robot, json, events, log }) => load_config(&robot)
+        Some(Cmd::Run { scenario, world, robot, json, events, log, camera }) => load_config(&robot)
             .and_then(|config| {
                 let scenario = load_scenario(&scenario)?;
                 let bar = progress_bar(&scenario.name);
+                let camera = camera.then(ImageSettings::default);
                 let summary = if events {
                     let printer = bar.clone();
                     let mut print = FnObserver(move |t: &Tick<'_>| {
@@ -677,16 +694,17 @@ fn main() -> ExitCode {
                             });
                         }
                     });
-                    run_one_observed(
+                    run_one_camera(
                         config,
                         &scenario,
                         log.as_deref(),
                         world,
+                        camera,
                         bar,
                         &mut [&mut print],
                     )?
                 } else {
-                    run_one(config, &scenario, log.as_deref(), world, bar)?
+                    run_one_camera(config, &scenario, log.as_deref(), world, camera, bar, &mut [])?
                 };
                 if json {
                     let text = serde_json::to_string(&summary)

@@ -8,7 +8,10 @@ use controller::{
     Summary, Tick,
 };
 use runlog::{LogError, LogSettings, Logger, RunInfo};
-use simulation::{Simulation, SimulationError, scenario_scene_name};
+use simulation::{
+    ImageSettings, Simulation, SimulationError, SimulationSettings, scenario_scene,
+    scenario_scene_name,
+};
 
 /// The world a run drives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -68,13 +71,37 @@ pub fn run_scenario_observed(
     progress: impl FnMut(f64),
     extra: &mut [&mut dyn Observer],
 ) -> Result<Summary, RunFailure> {
+    run_scenario_camera(config, scenario, world, log, None, progress, extra)
+}
+
+/// [`run_scenario_observed`], with the head camera's image rendered into the observations
+/// (and so into the log) when `camera` is given: Rapier world only (the kinematic world has
+/// nothing to see).
+pub fn run_scenario_camera(
+    config: Config,
+    scenario: &Scenario,
+    world: World,
+    log: Option<&Path>,
+    camera: Option<ImageSettings>,
+    progress: impl FnMut(f64),
+    extra: &mut [&mut dyn Observer],
+) -> Result<Summary, RunFailure> {
     match world {
         World::Kinematic => {
+            if camera.is_some() {
+                return Err(SimulationError::Settings(
+                    "the head camera image needs the rapier world (--world rapier)".into(),
+                )
+                .into());
+            }
             let mut runner = Runner::new(Controller::new(config)?, Kinematic);
             run_on(&mut runner, scenario, log, None, progress, extra)
         }
         World::Rapier => {
-            let mut sim = Simulation::for_scenario(config, &scenario.name)?;
+            let mut settings = SimulationSettings::for_config(&config)?;
+            settings.image = camera;
+            let scene = scenario_scene(&scenario.name);
+            let mut sim = Simulation::new(config, settings, &scene)?;
             let scene = scenario_scene_name(&scenario.name);
             run_on(sim.runner_mut(), scenario, log, Some(scene), progress, extra)
         }

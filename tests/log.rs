@@ -314,6 +314,7 @@ fn a_simulation_sample_adds_the_measured_channel() {
         ctl.tick(&c);
         let s = ctl.state();
         let o = Observation {
+            camera: None,
             time: s.time,
             q: s.q.clone(),
             base: s.base,

@@ -5,8 +5,8 @@
 
 use headsteer::sim_rapier::{Scene, SimError, look_at};
 use headsteer::{
-    Command, Config, Scenario, Simulation, SimulationError, SimulationSettings, StabilizerSettings,
-    Summary, Trajectory,
+    Command, Config, FnObserver, ImageSettings, Scenario, Simulation, SimulationError,
+    SimulationSettings, StabilizerSettings, Summary, Tick, Trajectory,
 };
 use nalgebra::Point3;
 
@@ -53,9 +53,60 @@ fn turn_on_spot() {
     assert_eq!(s.object_visible, None, "no object in this scene");
 }
 
+/// Whether any pixel of an RGB8 image has the target's colour.
+fn target_in(rgb: &[u8]) -> bool {
+    rgb.chunks_exact(3).any(|p| headsteer::sim_rapier::camera::is_target_colour([p[0], p[1], p[2]]))
+}
+
 #[test]
 fn find_hidden_object() {
-    let (s, sim) = run("find-hidden-object");
+    // With the head camera image on: the run is the same (rendering changes nothing), and
+    // every image (10 Hz) is compared with `object_visible` at its tick.
+    let name = "find-hidden-object";
+    let scenario = Scenario::builtin(name).unwrap();
+    let config = Config::builtin().unwrap();
+    let settings = SimulationSettings::for_config(&config)
+        .unwrap()
+        .into_builder()
+        .image(ImageSettings::default())
+        .build()
+        .unwrap();
+    let mut sim = Simulation::new(config, settings, &Scene::hidden_object()).unwrap();
+    let start = sim.observation().camera.clone().expect("an image at the start");
+    assert_eq!(start.time, 0.0);
+    assert!(!target_in(&start.rgb), "the object's colour is in the first image");
+    assert_eq!(sim.observation().visible, Some(false));
+    let mut seen: Vec<(f64, bool, bool)> = Vec::new();
+    let mut compare = FnObserver(|t: &Tick<'_>| {
+        let o = t.observation.unwrap();
+        if let Some(c) = o.camera.as_ref().filter(|c| c.time == o.time) {
+            seen.push((o.time, target_in(&c.rgb), o.visible.unwrap()));
+        }
+    });
+    let s = sim.runner_mut().run_scenario(&scenario, &mut [&mut compare]).unwrap();
+    println!("{s:#?}");
+    let last = sim.observation().camera.clone().unwrap();
+    assert!(target_in(&last.rgb), "the object's colour is not in the last image");
+    assert_eq!(sim.observation().visible, Some(true));
+    let n = seen.len();
+    assert!(n as f64 >= s.duration_s * 10.0 - 1.0, "{n} images in {} s", s.duration_s);
+    let disagree: Vec<_> = seen.iter().filter(|(_, img, vis)| img != vis).collect();
+    println!("image and object_visible disagree at {} of {n} images: {disagree:?}", disagree.len());
+    assert!(disagree.len() * 50 <= n, "disagree at {} of {n} images", disagree.len());
+    let first_in_image = seen.iter().find(|(_, img, _)| *img).unwrap().0;
+    let first_visible = s.object_first_seen_s.unwrap();
+    assert!(
+        (first_in_image - first_visible).abs() <= 0.5,
+        "{first_in_image} s vs {first_visible} s"
+    );
+    if let Ok(dir) = std::env::var("HEADSTEER_CAMERA_FIGURES") {
+        let dir = std::path::Path::new(&dir);
+        std::fs::create_dir_all(dir).unwrap();
+        for (img, stem) in [(&start, "head_camera_start"), (&last, "head_camera_after_turn")] {
+            let path = dir.join(format!("{stem}.png"));
+            headsteer::plot::write_rgb_png(&path, img.width, img.height, &img.rgb, 4).unwrap();
+        }
+    }
     common(&s);
     assert!(s.base_displacement_m >= 1.5, "walked {} m (measured base)", s.base_displacement_m);
     let turned = s.turned_rad.to_degrees();

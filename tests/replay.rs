@@ -460,3 +460,74 @@ fn a_log_that_starts_mid_run_is_refused() {
     assert!(matches!(replay_file(&path), Err(ReplayError::NotFromStart(t)) if t == 0.015));
     cli_fails(&path, "not at the start of a run");
 }
+
+#[test]
+fn a_run_with_the_head_camera_logs_decodable_images_and_replays() {
+    // The first second of find-hidden-object with the head camera on (as `--camera`), twice.
+    let d = dir("camera");
+    let mut paths = Vec::new();
+    for k in 0..2 {
+        let path = d.join(format!("camera-{k}.mcap"));
+        let mut s = Scenario::builtin("find-hidden-object").unwrap();
+        let end = s.at(1.0).axes;
+        s.keys.retain(|(t, _)| *t < 1.0);
+        s.keys.push((1.0, end));
+        headsteer::run_scenario_camera(
+            Config::builtin().unwrap(),
+            &s,
+            World::Rapier,
+            Some(&path),
+            Some(headsteer::ImageSettings::default()),
+            |_| {},
+            &mut [],
+        )
+        .unwrap();
+        paths.push(path);
+    }
+    let a = std::fs::read(&paths[0]).unwrap();
+    let b = std::fs::read(&paths[1]).unwrap();
+    assert!(a == b, "two camera runs differ");
+    let images = messages_of(&a, topics::CAMERA_IMAGE);
+    let calibrations = messages_of(&a, topics::CAMERA_CALIBRATION);
+    // At tick 0 and every 20 ticks (10 Hz of sim time) of 200.
+    assert_eq!(images.len(), 11);
+    assert_eq!(calibrations.len(), 11);
+    for (k, ((t, img), (tc, cal))) in images.iter().zip(&calibrations).enumerate() {
+        assert_eq!(*t, k as u64 * 100_000_000, "image {k} at {t} ns");
+        assert_eq!(t, tc);
+        assert_eq!(img["frame_id"], "head_camera_optical");
+        assert_eq!(img["encoding"], "rgb8");
+        assert_eq!((img["width"].as_u64(), img["height"].as_u64()), (Some(160), Some(120)));
+        assert_eq!(img["step"].as_u64(), Some(480));
+        let bytes = headsteer::log::base64_decode(img["data"].as_str().unwrap()).unwrap();
+        assert_eq!(bytes.len(), 160 * 120 * 3);
+        // K from the fields of view: 80 px is tan(30°)·fx across, 60 px tan(22.5°)·fy down.
+        let kk: Vec<f64> =
+            cal["K"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        let fx = 80.0 / 30f64.to_radians().tan();
+        let fy = 60.0 / 22.5f64.to_radians().tan();
+        let want = [fx, 0.0, 80.0, 0.0, fy, 60.0, 0.0, 0.0, 1.0];
+        for (g, w) in kk.iter().zip(want) {
+            assert!((g - w).abs() < 1e-9, "K {kk:?}");
+        }
+        assert_eq!(cal["P"][0].as_f64(), Some(kk[0]));
+        assert_eq!(cal["frame_id"], "head_camera_optical");
+    }
+    // The optical frame is in /tf (from the URDF: z forward, y down of head_camera).
+    let tf = messages_of(&a, topics::TF);
+    let (_, first) = &tf[0];
+    let frames = first["transforms"].as_array().unwrap();
+    assert!(frames.iter().any(|f| f["child_frame_id"] == "head_camera_optical"));
+    // And replay accepts the log (it ignores the camera channels).
+    let report = replay_file(&paths[0]).unwrap();
+    assert_eq!(report.ticks, 200);
+}
+
+fn messages_of(bytes: &[u8], topic: &str) -> Vec<(u64, Value)> {
+    mcap::MessageStream::new(bytes)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .filter(|m| m.channel.topic == topic)
+        .map(|m| (m.log_time, serde_json::from_slice(&m.data).unwrap()))
+        .collect()
+}

@@ -275,3 +275,28 @@ impl RunData {
         })
     }
 }
+
+/// Writes an RGB8 image (`width × height × 3` bytes, rows from the top, e.g. the head
+/// camera's) as a PNG at `path`, each pixel drawn as a `scale × scale` square.
+pub fn write_rgb_png(
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgb: &[u8],
+    scale: u32,
+) -> Result<(), PlotError> {
+    let fail = |reason: String| PlotError::Draw { figure: path.display().to_string(), reason };
+    let scale = scale.max(1);
+    if rgb.len() != width as usize * height as usize * 3 {
+        return Err(fail(format!("{} bytes for a {width} × {height} RGB image", rgb.len())));
+    }
+    let root = BitMapBackend::new(path, (width * scale, height * scale)).into_drawing_area();
+    for (i, p) in rgb.chunks_exact(3).enumerate() {
+        let (u, v) = ((i as u32 % width) as i32, (i as u32 / width) as i32);
+        let s = scale as i32;
+        let c = RGBColor(p[0], p[1], p[2]);
+        root.draw(&Rectangle::new([(u * s, v * s), (u * s + s, v * s + s)], c.filled()))
+            .map_err(|e| fail(e.to_string()))?;
+    }
+    root.present().map_err(|e| fail(e.to_string()))
+}

@@ -32,7 +32,7 @@ pub use command::{AXES, Command, CommandError};
 pub use config::{Config, ControllerSettings, ControllerSettingsBuilder};
 pub use controller::Controller;
 pub use error::ControllerError;
-pub use plant::{Fall, KINEMATIC, Kinematic, Observation, Plant};
+pub use plant::{CameraImage, Fall, KINEMATIC, Kinematic, Observation, Plant};
 pub use recorder::{Recorder, Summary};
 pub use runner::{FnObserver, Observer, ObserverError, RunError, Runner, Tick};
 pub use scenario::Scenario;

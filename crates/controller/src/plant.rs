@@ -55,6 +55,27 @@ pub struct Observation {
     pub visible: Option<bool>,
     /// The first fall the world detected (at this tick or before).
     pub fall: Option<Fall>,
+    /// The head camera's last image, when the plant renders one; it is new at this tick
+    /// when its `time` is the observation's.
+    pub camera: Option<CameraImage>,
+}
+
+/// An image from the robot's head camera, as a camera driver gives it: RGB8 pixels and the
+/// pinhole calibration, in the optical frame `frame` (x right, y down, z forward).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CameraImage {
+    /// Simulated time of the image, s.
+    pub time: f64,
+    /// The optical frame's name (e.g. `head_camera_optical`).
+    pub frame: String,
+    /// Width, pixels.
+    pub width: u32,
+    /// Height, pixels.
+    pub height: u32,
+    /// Row-major 3 × 3 camera matrix K = [fx 0 cx; 0 fy cy; 0 0 1], pixels.
+    pub k: [f64; 9],
+    /// `width × height × 3` bytes, rows from the top, R, G, B.
+    pub rgb: Vec<u8>,
 }
 
 impl Observation {

@@ -31,6 +31,7 @@ mod writer;
 
 use controller::ControllerError;
 
+pub use msg::{CameraCalibrationMsg, RawImageMsg, base64_decode, base64_into};
 pub use msg::{
     ContactMsg, ControllerStateMsg, FeetMsg, FootMsg, FootName, FootstepMsg, FootstepsMsg,
     InputMsg, Level, LogMsg, Pose, Quaternion, SimMeasuredMsg, StringMsg, Time, Vector2, Vector3,
@@ -61,6 +62,10 @@ pub mod topics {
     pub const LOG: &str = "/log";
     /// What the simulated world measured.
     pub const SIM_MEASURED: &str = "/sim/measured";
+    /// The head camera's image (only when the plant renders one).
+    pub const CAMERA_IMAGE: &str = "/camera/head/image";
+    /// The head camera's pinhole calibration, with each image.
+    pub const CAMERA_CALIBRATION: &str = "/camera/head/calibration";
 }
 
 /// Name of the metadata record that describes the run.

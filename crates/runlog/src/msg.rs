@@ -492,3 +492,135 @@ pub(crate) struct SceneUpdate<'a> {
     pub deletions: [(); 0],
     pub entities: &'a [Entity<'a>],
 }
+
+/// `foxglove.RawImage` (JSON: `data` in base64).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RawImageMsg {
+    /// Time of the image.
+    pub timestamp: Time,
+    /// The optical frame.
+    pub frame_id: String,
+    /// Width, pixels.
+    pub width: u32,
+    /// Height, pixels.
+    pub height: u32,
+    /// `rgb8`.
+    pub encoding: String,
+    /// Bytes a row.
+    pub step: u32,
+    /// The pixels, base64 (RFC 4648, with padding).
+    pub data: String,
+}
+
+/// `foxglove.CameraCalibration` of a distortion-free pinhole.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CameraCalibrationMsg {
+    /// Time of the image it goes with.
+    pub timestamp: Time,
+    /// The optical frame.
+    pub frame_id: String,
+    /// Width, pixels.
+    pub width: u32,
+    /// Height, pixels.
+    pub height: u32,
+    /// `plumb_bob` (with all coefficients 0: no distortion).
+    pub distortion_model: String,
+    /// Distortion coefficients (k1, k2, p1, p2, k3), all 0.
+    #[serde(rename = "D")]
+    pub d: Vec<f64>,
+    /// Camera matrix, row-major 3 × 3.
+    #[serde(rename = "K")]
+    pub k: [f64; 9],
+    /// Rectification, the identity.
+    #[serde(rename = "R")]
+    pub r: [f64; 9],
+    /// Projection, row-major 3 × 4: [K | 0].
+    #[serde(rename = "P")]
+    pub p: [f64; 12],
+}
+
+impl CameraCalibrationMsg {
+    /// The calibration of `image`, stamped `ts`.
+    pub fn of(image: &controller::CameraImage, ts: Time) -> CameraCalibrationMsg {
+        let k = image.k;
+        CameraCalibrationMsg {
+            timestamp: ts,
+            frame_id: image.frame.clone(),
+            width: image.width,
+            height: image.height,
+            distortion_model: "plumb_bob".into(),
+            d: vec![0.0; 5],
+            k,
+            r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            p: [k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0],
+        }
+    }
+}
+
+const BASE64: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+/// Standard base64 (RFC 4648 §4, `=` padding) of `bytes`, appended to `out`.
+pub fn base64_into(bytes: &[u8], out: &mut String) {
+    out.reserve(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for i in 0..4 {
+            if i <= chunk.len() {
+                out.push(BASE64[((n >> (18 - 6 * i)) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+}
+
+/// Decodes standard base64 (with or without padding); `None` on a character outside the
+/// alphabet or a bad length.
+pub fn base64_decode(text: &str) -> Option<Vec<u8>> {
+    let s = text.trim_end_matches('=').as_bytes();
+    if s.len() % 4 == 1 {
+        return None;
+    }
+    let value = |c: u8| BASE64.iter().position(|&x| x == c).map(|p| p as u32);
+    let mut out = Vec::with_capacity(s.len() * 3 / 4);
+    for chunk in s.chunks(4) {
+        let mut n = 0u32;
+        for (i, &c) in chunk.iter().enumerate() {
+            n |= value(c)? << (18 - 6 * i);
+        }
+        let bytes = [(n >> 16) as u8, (n >> 8) as u8, n as u8];
+        out.extend_from_slice(&bytes[..chunk.len() - 1]);
+    }
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_matches_rfc_4648_test_vectors() {
+        // RFC 4648 §10.
+        for (plain, coded) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            let mut s = String::new();
+            base64_into(plain.as_bytes(), &mut s);
+            assert_eq!(s, coded);
+            assert_eq!(base64_decode(coded).unwrap(), plain.as_bytes());
+        }
+        let all: Vec<u8> = (0..=255).collect();
+        let mut s = String::new();
+        base64_into(&all, &mut s);
+        assert_eq!(base64_decode(&s).unwrap(), all);
+        assert!(base64_decode("Zm9v!").is_none());
+        assert!(base64_decode("Z").is_none());
+    }
+}

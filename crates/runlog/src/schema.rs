@@ -20,6 +20,10 @@ pub mod names {
     pub const SCENE_UPDATE: &str = "foxglove.SceneUpdate";
     /// Foxglove: a log line.
     pub const LOG: &str = "foxglove.Log";
+    /// Foxglove: an uncompressed image.
+    pub const RAW_IMAGE: &str = "foxglove.RawImage";
+    /// Foxglove: a pinhole camera's calibration.
+    pub const CAMERA_CALIBRATION: &str = "foxglove.CameraCalibration";
     /// The URDF text, as ROS publishes `robot_description`.
     pub const STRING: &str = "std_msgs/String";
 }
@@ -456,4 +460,50 @@ pub fn log() -> Value {
 /// `std_msgs/String`.
 pub fn string_msg() -> Value {
     object(names::STRING, "A string (here: the robot's URDF)", vec![("data", string("the text"))])
+}
+
+/// `foxglove.RawImage`.
+pub fn raw_image() -> Value {
+    object(
+        names::RAW_IMAGE,
+        "A raw image",
+        vec![
+            ("timestamp", time("Timestamp of image")),
+            (
+                "frame_id",
+                string("Frame of reference for the image (optical: x right, y down, z forward)"),
+            ),
+            ("width", integer("Image width")),
+            ("height", integer("Image height")),
+            ("encoding", string("Encoding of the raw image data (rgb8)")),
+            ("step", integer("Byte length of a single row")),
+            (
+                "data",
+                json!({ "type": "string", "contentEncoding": "base64", "description": "Raw image data" }),
+            ),
+        ],
+    )
+}
+
+/// `foxglove.CameraCalibration`.
+pub fn camera_calibration() -> Value {
+    let numbers = |n: usize, d: &str| json!({ "type": "array", "items": { "type": "number" }, "minItems": n, "maxItems": n, "description": d });
+    object(
+        names::CAMERA_CALIBRATION,
+        "Camera calibration parameters",
+        vec![
+            ("timestamp", time("Timestamp of calibration data")),
+            ("frame_id", string("Frame of reference for the camera (optical)")),
+            ("width", integer("Image width")),
+            ("height", integer("Image height")),
+            ("distortion_model", string("Name of distortion model")),
+            (
+                "D",
+                json!({ "type": "array", "items": { "type": "number" }, "description": "Distortion parameters" }),
+            ),
+            ("K", numbers(9, "Intrinsic camera matrix (3x3 row-major matrix)")),
+            ("R", numbers(9, "Rectification matrix (3x3 row-major matrix)")),
+            ("P", numbers(12, "Projection/camera matrix (3x4 row-major matrix)")),
+        ],
+    )
 }

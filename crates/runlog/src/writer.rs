@@ -11,9 +11,9 @@ use wbik::{Data, Model};
 use zmp_preview::FootPose;
 
 use crate::msg::{
-    Color, ControllerStateMsg, Duration, Entity, FootstepMsg, FootstepsMsg, FrameTransform,
-    FrameTransforms, FxPose, InputMsg, Level, Line, LogMsg, Q4, SceneUpdate, SimMeasuredMsg,
-    Sphere, StringMsg, Time, V3, nanos, phase_name,
+    CameraCalibrationMsg, Color, ControllerStateMsg, Duration, Entity, FootstepMsg, FootstepsMsg,
+    FrameTransform, FrameTransforms, FxPose, InputMsg, Level, Line, LogMsg, Q4, RawImageMsg,
+    SceneUpdate, SimMeasuredMsg, Sphere, StringMsg, Time, V3, base64_into, nanos, phase_name,
 };
 use crate::{FORMAT, LogError, LogSettings, META_NAME, RunInfo, WORLD_FRAME, schema, topics};
 
@@ -27,6 +27,9 @@ struct Channels {
     footprints: u16,
     log: u16,
     sim: Option<u16>,
+    /// `/camera/head/image` and `/camera/head/calibration`, added with the first image (a
+    /// log without images has neither, byte for byte as before).
+    camera: Option<(u16, u16)>,
 }
 
 /// Writes JSON messages into an MCAP writer, reusing one buffer.
@@ -192,6 +195,7 @@ impl<W: Write + Seek> Logger<W> {
             )?,
             log: sink.channel(topics::LOG, schema::names::LOG, schema::log(), none())?,
             sim: None,
+            camera: None,
         };
         let robot = sink.channel(
             topics::ROBOT_DESCRIPTION,
@@ -229,6 +233,9 @@ impl<W: Write + Seek> Logger<W> {
         logger.sink.put(logger.ch.state, 0, &ControllerStateMsg::new(0, state))?;
         logger.footsteps(start, 0)?;
         logger.visuals(start, None, 0)?;
+        if let Some(o) = start.observation {
+            logger.camera(o, 0)?;
+        }
         Ok(logger)
     }
 
@@ -300,6 +307,7 @@ impl<W: Write + Seek> Logger<W> {
         }
         if let Some(o) = tick.observation {
             self.sim(&SimMeasuredMsg::new(index, t, o), t)?;
+            self.camera(o, t)?;
         }
         if index.is_multiple_of(self.settings.visual_period) {
             self.visuals(tick, tick.observation, t)?;
@@ -371,6 +379,46 @@ impl<W: Write + Seek> Logger<W> {
             entity(ts, "footprints/planned", &[], &planned_lines),
         ];
         self.sink.put(self.ch.footprints, t, &SceneUpdate { deletions: [], entities: &entities })
+    }
+
+    /// The head camera's image and calibration, when the observation has a new one.
+    fn camera(&mut self, o: &Observation, t: u64) -> Result<(), LogError> {
+        let Some(img) = o.camera.as_ref().filter(|c| c.time == o.time) else {
+            return Ok(());
+        };
+        let (image, calibration) = match self.ch.camera {
+            Some(ids) => ids,
+            None => {
+                let image = self.sink.channel(
+                    topics::CAMERA_IMAGE,
+                    schema::names::RAW_IMAGE,
+                    schema::raw_image(),
+                    BTreeMap::new(),
+                )?;
+                let calibration = self.sink.channel(
+                    topics::CAMERA_CALIBRATION,
+                    schema::names::CAMERA_CALIBRATION,
+                    schema::camera_calibration(),
+                    BTreeMap::new(),
+                )?;
+                self.ch.camera = Some((image, calibration));
+                (image, calibration)
+            }
+        };
+        let ts = Time::from_nanos(t);
+        let mut data = String::new();
+        base64_into(&img.rgb, &mut data);
+        let msg = RawImageMsg {
+            timestamp: ts,
+            frame_id: img.frame.clone(),
+            width: img.width,
+            height: img.height,
+            encoding: "rgb8".into(),
+            step: 3 * img.width,
+            data,
+        };
+        self.sink.put(image, t, &msg)?;
+        self.sink.put(calibration, t, &CameraCalibrationMsg::of(img, ts))
     }
 
     fn sim(&mut self, msg: &SimMeasuredMsg, t: u64) -> Result<(), LogError> {

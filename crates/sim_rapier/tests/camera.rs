@@ -134,7 +134,8 @@ fn the_same_world_renders_bit_identical_images() {
     let bits = |i: &Image| i.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&ia), bits(&ib));
     // Not a blank image: sky and both squares of the ground's checkerboard.
-    let colours: std::collections::BTreeSet<_> = ia.rgb.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let colours: std::collections::BTreeSet<_> =
+        ia.rgb.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
     assert!(colours.len() >= 3, "{} colours", colours.len());
 }
 

@@ -24,7 +24,7 @@ mod simulation;
 pub mod soak;
 mod trajectory;
 
-pub use plant::{Camera, RapierPlant, SimulationError, WORLD};
+pub use plant::{Camera, ImageSettings, RapierPlant, SimulationError, WORLD};
 pub use scenes::{scenario_scene, scenario_scene_name, scene_by_name};
 pub use simulation::{Simulation, SimulationSettings, SimulationSettingsBuilder};
 pub use trajectory::Trajectory;

@@ -7,9 +7,9 @@
 
 use std::collections::BTreeMap;
 
-use controller::{ControllerError, Fall, Observation, Plant};
+use controller::{CameraImage, ControllerError, Fall, Observation, Plant};
 use nalgebra::{Isometry3, Vector2, Vector3};
-use sim_rapier::{Measurement, Scene, SimError, SimSettings, Urdf, World};
+use sim_rapier::{CameraSettings, Image, Measurement, Scene, SimError, SimSettings, Urdf, World};
 use wbik::{Pose, Robot};
 use zmp_preview::{ConvexPolygon, Foot, FootPose, SupportPhase, support_polygon};
 
@@ -70,6 +70,41 @@ impl Camera {
     }
 }
 
+/// The head camera's image in the observations: its size and how often it is rendered.
+/// The fields of view and the range are the [`Camera`]'s; the optical frame is the camera
+/// frame's name with `_optical` appended (x right, y down, z forward).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ImageSettings {
+    /// Width, pixels. Default 160.
+    pub width: u32,
+    /// Height, pixels. Default 120.
+    pub height: u32,
+    /// An image every this many control ticks (and at the start). Default 20: 10 Hz at 5 ms.
+    pub period: u64,
+}
+
+impl Default for ImageSettings {
+    fn default() -> ImageSettings {
+        ImageSettings { width: 160, height: 120, period: 20 }
+    }
+}
+
+impl ImageSettings {
+    /// The renderer's settings with `camera`'s fields of view and range (validated).
+    pub fn camera_settings(&self, camera: &Camera) -> Result<CameraSettings, SimulationError> {
+        if self.period == 0 {
+            return Err(SimulationError::Settings(
+                "camera image period must be at least 1 tick".into(),
+            ));
+        }
+        Ok(CameraSettings::builder()
+            .size(self.width, self.height)
+            .fov(camera.h_fov, camera.v_fov)
+            .range(camera.range)
+            .build()?)
+    }
+}
+
 /// The Rapier world driven by joint names: a [`Plant`].
 #[derive(Debug)]
 pub struct RapierPlant {
@@ -83,6 +118,9 @@ pub struct RapierPlant {
     sole_frames: [String; 2],
     sole_size: (f64, f64),
     target: Option<String>,
+    /// The image's settings and period, and the render buffer.
+    image: Option<(CameraSettings, u64, Image)>,
+    ticks: u64,
     observation: Observation,
 }
 
@@ -101,6 +139,7 @@ impl RapierPlant {
         world_urdf: Option<&str>,
         settings: SimSettings,
         camera: Camera,
+        image: Option<ImageSettings>,
         target: Option<String>,
         scene: &Scene,
         (base, q, com): (&Pose, &[f64], Vector2<f64>),
@@ -126,6 +165,10 @@ impl RapierPlant {
             }
             None => scene.prop("object").map(|p| p.name.clone()),
         };
+        let image = match image {
+            Some(i) => Some((i.camera_settings(&camera)?, i.period, Image::new())),
+            None => None,
+        };
         let feet = robot.config.feet;
         let command = world.command().to_vec();
         let mut plant = RapierPlant {
@@ -137,6 +180,8 @@ impl RapierPlant {
             sole_frames,
             sole_size: (feet.length, feet.width),
             target,
+            image,
+            ticks: 0,
             observation: Observation {
                 time: 0.0,
                 q: q.to_vec(),
@@ -151,6 +196,7 @@ impl RapierPlant {
                 cop_margin: f64::NEG_INFINITY,
                 visible: None,
                 fall: None,
+                camera: None,
             },
         };
         plant.observe()?;
@@ -203,6 +249,23 @@ impl RapierPlant {
             o.fall =
                 m.fall.as_ref().map(|f| Fall { time: f.time, reason: format!("{:?}", f.reason) });
         }
+        if let Some((settings, period, img)) = &mut self.image
+            && self.ticks.is_multiple_of(*period)
+        {
+            self.world.render_link(&self.camera_frame, settings, img)?;
+            let frame = &self.camera_frame;
+            let c = o.camera.get_or_insert_with(|| CameraImage {
+                time: 0.0,
+                frame: format!("{frame}_optical"),
+                width: settings.width,
+                height: settings.height,
+                k: settings.k(),
+                rgb: Vec::new(),
+            });
+            c.time = m.time;
+            c.rgb.clear();
+            c.rgb.extend_from_slice(&img.rgb);
+        }
         Ok(())
     }
 
@@ -236,6 +299,11 @@ impl RapierPlant {
         &self.observation
     }
 
+    /// The last rendered head camera image (with the renderer's depth), when images are on.
+    pub fn image(&self) -> Option<&Image> {
+        self.image.as_ref().map(|(_, _, i)| i)
+    }
+
     /// The target prop whose visibility is tracked.
     pub fn target(&self) -> Option<&str> {
         self.target.as_deref()
@@ -264,6 +332,7 @@ impl Plant for RapierPlant {
             self.command[w] = v;
         }
         self.world.step(&self.command)?;
+        self.ticks += 1;
         self.observe()
     }
 

@@ -5,7 +5,7 @@ use controller::{Command, Config, Controller, Observation, Runner, StabilizerSet
 use nalgebra::Vector2;
 use sim_rapier::{Measurement, Scene, SimSettings, World};
 
-use crate::plant::{Camera, RapierPlant, SimulationError};
+use crate::plant::{Camera, ImageSettings, RapierPlant, SimulationError};
 use crate::scenes::scenario_scene;
 use crate::trajectory::Trajectory;
 
@@ -21,6 +21,8 @@ pub struct SimulationSettings {
     pub target: Option<String>,
     /// The feedback between the controller's joints and the robot's.
     pub stabilizer: StabilizerSettings,
+    /// Render the head camera's image into the observations; `None` (the default): no image.
+    pub image: Option<ImageSettings>,
 }
 
 impl Default for SimulationSettings {
@@ -32,6 +34,7 @@ impl Default for SimulationSettings {
             camera: Camera::default(),
             target: None,
             stabilizer: StabilizerSettings::default(),
+            image: None,
         }
     }
 }
@@ -57,6 +60,9 @@ impl SimulationSettings {
     /// Checks the camera, the stabilizer and the world's settings.
     pub fn validate(&self) -> Result<(), SimulationError> {
         self.camera.validate()?;
+        if let Some(i) = &self.image {
+            i.camera_settings(&self.camera)?;
+        }
         // The loop's own settings are the simulation's: reported as such.
         self.stabilizer.validate().map_err(|e| match e {
             controller::ControllerError::Settings(m) => SimulationError::Settings(m),
@@ -88,6 +94,13 @@ impl SimulationSettingsBuilder {
     /// With the stabilizer's `settings` ([`StabilizerSettings::open_loop`]: none).
     pub fn stabilizer(mut self, settings: StabilizerSettings) -> Self {
         self.settings.stabilizer = settings;
+        self
+    }
+
+    /// Rendering the head camera's image (its fields of view and range those of
+    /// [`SimulationSettings::camera`]) into the observations.
+    pub fn image(mut self, image: ImageSettings) -> Self {
+        self.settings.image = Some(image);
         self
     }
 
@@ -147,6 +160,7 @@ impl Simulation {
             world_urdf,
             settings.world,
             settings.camera,
+            settings.image,
             settings.target,
             scene,
             (&state.base, &state.q, state.com.xy()),
