@@ -9,6 +9,8 @@
 //! - `sim_step/standing_before`, `sim_step/stepping_before`: the same with the world as it was
 //!   before issue 17 (one multibody, every limit in the solver, 1 ms sub-steps, one solver
 //!   iteration each), for a before/after ratio measured in the same run.
+//! - `sim_step/head_camera_160x120`: one head camera image (160 × 120 ray casts, 60° × 45°,
+//!   6 m) from `head_camera` in half-sitting in the `hidden-object` scene.
 
 use std::collections::BTreeMap;
 use std::hint::black_box;
@@ -135,9 +137,30 @@ fn stepping(c: &mut Criterion, name: &str, config: &Config, settings: &SimSettin
     assert!(world.measurement().fall.is_none(), "{name}: the robot fell during the bench");
 }
 
+fn head_camera(c: &mut Criterion, config: &Config, settings: &SimSettings) {
+    let (q, base) = initial(config);
+    let world = World::new(
+        Urdf::Text(&config.robot.urdf),
+        settings.clone(),
+        &q,
+        &base,
+        &Scene::hidden_object(),
+    )
+    .expect("world builds");
+    let camera = headsteer::sim_rapier::CameraSettings::default();
+    let mut image = headsteer::sim_rapier::Image::new();
+    c.bench_function("sim_step/head_camera_160x120", |b| {
+        b.iter(|| {
+            world.render_link("head_camera", &camera, &mut image).expect("render");
+            black_box(&image.rgb);
+        })
+    });
+}
+
 fn sim_step(c: &mut Criterion) {
     let config = Config::builtin().expect("config");
     let settings = SimulationSettings::for_config(&config).expect("settings").world;
+    head_camera(c, &config, &settings);
     standing(c, "sim_step/standing", &config, &settings);
     stepping(c, "sim_step/stepping", &config, &settings);
     standing(c, "sim_step/standing_before", &config, &before(&settings));
