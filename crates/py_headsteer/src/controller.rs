@@ -62,15 +62,29 @@ fn command_of(obj: &Bound<'_, PyAny>) -> PyResult<Command> {
 }
 
 /// The tick's events as a list of ``{"kind": name, "message": one line}`` dicts.
-pub fn events<'py>(py: Python<'py>, events: &[Event]) -> PyResult<Bound<'py, PyList>> {
+fn events<'py>(py: Python<'py>, events: &[Event]) -> PyResult<Bound<'py, PyList>> {
     let list = PyList::empty(py);
     for e in events {
-        let d = PyDict::new(py);
-        d.set_item("kind", e.name())?;
-        d.set_item("message", e.to_string())?;
-        list.append(d)?;
+        list.append(event_dict(py, e, None)?)?;
     }
     Ok(list)
+}
+
+/// One event as ``{"kind", "message"}``, with ``"tick"`` (index in the run) and ``"t"`` (s)
+/// when `at` gives them.
+pub fn event_dict<'py>(
+    py: Python<'py>,
+    e: &Event,
+    at: Option<(usize, f64)>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    if let Some((tick, t)) = at {
+        d.set_item("tick", tick)?;
+        d.set_item("t", t)?;
+    }
+    d.set_item("kind", e.name())?;
+    d.set_item("message", e.to_string())?;
+    Ok(d)
 }
 
 fn state_dict<'py>(py: Python<'py>, s: &State) -> PyResult<Bound<'py, PyDict>> {
@@ -211,11 +225,8 @@ impl Controller {
         d.set_item("planned_footsteps", footsteps(py, ctl.planned_footsteps()))?;
         let all = PyList::empty(py);
         for (k, s) in states.iter().enumerate() {
-            for e in events(py, &s.events)?.iter() {
-                let e = e.cast_into::<PyDict>()?;
-                e.set_item("tick", k)?;
-                e.set_item("t", s.time)?;
-                all.append(e)?;
+            for e in &s.events {
+                all.append(event_dict(py, e, Some((k, s.time)))?)?;
             }
         }
         d.set_item("events", all)?;

@@ -12,7 +12,7 @@ use simulation::{
     Simulation as RsSimulation, SimulationError, SimulationSettings, Trajectory, scene_by_name,
 };
 
-use crate::controller::{load_config, phase_code, phase_names};
+use crate::controller::{event_dict, load_config, phase_code, phase_names};
 use crate::convert;
 use crate::errors;
 
@@ -172,12 +172,7 @@ fn run_dict<'py>(py: Python<'py>, sim: &RsSimulation, run: &Run) -> PyResult<Bou
     d.set_item("fall_reason", fall.map(|f| fall_text(&f.reason)))?;
     let events = PyList::empty(py);
     for (k, time, e) in &run.events {
-        let item = PyDict::new(py);
-        item.set_item("tick", k)?;
-        item.set_item("t", time)?;
-        item.set_item("kind", e.name())?;
-        item.set_item("message", e.to_string())?;
-        events.append(item)?;
+        events.append(event_dict(py, e, Some((*k, *time)))?)?;
     }
     d.set_item("events", events)?;
     Ok(d)
