@@ -16,7 +16,7 @@ pub mod replay;
 mod run;
 pub mod words;
 
-pub use run::{RunFailure, World, run_scenario, run_scenario_camera, run_scenario_observed};
+pub use run::{RunFailure, World, run_scenario, run_scenario_camera};
 
 pub use controller::{
     AXES, Command, CommandError, Config, Controller, ControllerError, ControllerSettings, Event,

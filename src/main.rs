@@ -239,27 +239,6 @@ fn run_one(
     scenario: &Scenario,
     log: Option<&Path>,
     world: World,
-    bar: ProgressBar,
-) -> CliResult<Summary> {
-    run_one_observed(config, scenario, log, world, bar, &mut [])
-}
-
-fn run_one_observed(
-    config: Config,
-    scenario: &Scenario,
-    log: Option<&Path>,
-    world: World,
-    bar: ProgressBar,
-    extra: &mut [&mut dyn Observer],
-) -> CliResult<Summary> {
-    run_one_camera(config, scenario, log, world, None, bar, extra)
-}
-
-fn run_one_camera(
-    config: Config,
-    scenario: &Scenario,
-    log: Option<&Path>,
-    world: World,
     camera: Option<ImageSettings>,
     bar: ProgressBar,
     extra: &mut [&mut dyn Observer],
@@ -341,7 +320,7 @@ fn demo(out: &Path, world: World) -> CliResult<()> {
                 let (bars, done) = (&bars, &done);
                 scope.spawn(move || {
                     let in_terminal = !bar.is_hidden();
-                    let result = run_one(config, &scenario, Some(&log), world, bar)
+                    let result = run_one(config, &scenario, Some(&log), world, None, bar, &mut [])
                         .map_err(|e| e.to_string());
                     let n = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
                     let line = match &result {
@@ -694,7 +673,7 @@ fn main() -> ExitCode {
                             });
                         }
                     });
-                    run_one_camera(
+                    run_one(
                         config,
                         &scenario,
                         log.as_deref(),
@@ -704,7 +683,7 @@ fn main() -> ExitCode {
                         &mut [&mut print],
                     )?
                 } else {
-                    run_one_camera(config, &scenario, log.as_deref(), world, camera, bar, &mut [])?
+                    run_one(config, &scenario, log.as_deref(), world, camera, bar, &mut [])?
                 };
                 if json {
                     let text = serde_json::to_string(&summary)

@@ -59,22 +59,11 @@ pub fn run_scenario(
     log: Option<&Path>,
     progress: impl FnMut(f64),
 ) -> Result<Summary, RunFailure> {
-    run_scenario_observed(config, scenario, world, log, progress, &mut [])
+    run_scenario_camera(config, scenario, world, log, None, progress, &mut [])
 }
 
-/// [`run_scenario`], with more observers of every tick (after the recorder and the log).
-pub fn run_scenario_observed(
-    config: Config,
-    scenario: &Scenario,
-    world: World,
-    log: Option<&Path>,
-    progress: impl FnMut(f64),
-    extra: &mut [&mut dyn Observer],
-) -> Result<Summary, RunFailure> {
-    run_scenario_camera(config, scenario, world, log, None, progress, extra)
-}
-
-/// [`run_scenario_observed`], with the head camera's image rendered into the observations
+/// [`run_scenario`], with more observers of every tick (after the recorder and the log), and
+/// with the head camera's image rendered into the observations
 /// (and so into the log) when `camera` is given: Rapier world only (the kinematic world has
 /// nothing to see).
 pub fn run_scenario_camera(
