@@ -14,9 +14,10 @@ pub mod offload;
 pub mod plot;
 pub mod replay;
 mod run;
+pub mod web;
 pub mod words;
 
-pub use run::{RunFailure, World, run_scenario, run_scenario_camera};
+pub use run::{RunFailure, World, prop_boxes, run_scenario, run_scenario_camera};
 
 pub use controller::{
     AXES, Command, CommandError, Config, Controller, ControllerError, ControllerSettings, Event,

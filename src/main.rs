@@ -23,6 +23,7 @@
 //! prints its usage and exits with 2.
 
 use std::io::IsTerminal;
+use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -33,7 +34,7 @@ use headsteer::{
     Config, ControllerError, FnObserver, ImageSettings, Observer, Scenario, SimulationSettings,
     Summary, Tick, World, plot, replay, run_scenario_camera,
 };
-use headsteer::{live, mouse};
+use headsteer::{live, mouse, web};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 #[derive(Parser)]
@@ -156,6 +157,21 @@ enum Cmd {
         /// Print the exit report as one JSON object on stdout.
         #[arg(long)]
         json: bool,
+        /// The Rapier world's props: hidden-object or under-table (default: none).
+        #[arg(long, value_name = "NAME")]
+        scene: Option<String>,
+        /// The cockpit page's address (another than 127.0.0.1 must be asked for here).
+        #[arg(long, value_name = "ADDR", default_value = web::DEFAULT_PAGE)]
+        web: SocketAddr,
+        /// No cockpit page.
+        #[arg(long)]
+        no_web: bool,
+        /// The Foxglove WebSocket server's address (port 0: any free port).
+        #[arg(long, value_name = "ADDR", default_value = web::DEFAULT_FOXGLOVE)]
+        foxglove: SocketAddr,
+        /// No Foxglove server (and so no page): iceoryx2 only.
+        #[arg(long)]
+        no_foxglove: bool,
     },
     /// Publish a 3D mouse on <prefix>/input: spacenavd (default), an evdev node, or the
     /// keyboard.
@@ -484,6 +500,13 @@ fn model_summary(config: &Config) -> Result<(), ControllerError> {
     Ok(())
 }
 
+/// The live run's servers and scene, from the command line.
+struct LiveServers {
+    page: Option<SocketAddr>,
+    foxglove: Option<SocketAddr>,
+    scene: Option<String>,
+}
+
 fn run_live(
     world: World,
     robot: &RobotArgs,
@@ -491,6 +514,7 @@ fn run_live(
     duration: Option<f64>,
     prefix: String,
     json: bool,
+    servers: LiveServers,
 ) -> CliResult<()> {
     let config = load_config(robot)?;
     let settings = live::LiveSettings::builder()
@@ -498,9 +522,23 @@ fn run_live(
         .world(world)
         .duration(duration)
         .log(log)
+        .foxglove(servers.foxglove)
+        .page(servers.page)
+        .scene(servers.scene)
         .build()?;
-    let report = live::run(config, &settings, |msg| {
-        eprintln!("{msg}; stop with Ctrl-C");
+    let report = live::run(config, &settings, |ready| {
+        // The URLs on stdout (the page's is the first line there with `http://`), flushed at
+        // once so a script or a test can read them while the run goes on.
+        if let Some(url) = &ready.page_url {
+            println!("cockpit: {url}");
+        }
+        if let Some(url) = &ready.foxglove_url {
+            println!(
+                "foxglove: {url} (Foxglove or Lichtblick: open connection, Foxglove WebSocket)"
+            );
+        }
+        let _ = std::io::Write::flush(&mut std::io::stdout());
+        eprintln!("{}; stop with Ctrl-C", ready.description);
     })?;
     if json {
         println!("{}", serde_json::to_string(&report)?);
@@ -649,8 +687,25 @@ fn main() -> ExitCode {
             }
             Ok(())
         }
-        Some(Cmd::Live { world, robot, log, duration, prefix, json }) => {
-            run_live(world, &robot, log, duration, prefix, json)
+        Some(Cmd::Live {
+            world,
+            robot,
+            log,
+            duration,
+            prefix,
+            json,
+            scene,
+            web,
+            no_web,
+            foxglove,
+            no_foxglove,
+        }) => {
+            let servers = LiveServers {
+                page: (!no_web && !no_foxglove).then_some(web),
+                foxglove: (!no_foxglove).then_some(foxglove),
+                scene,
+            };
+            run_live(world, &robot, log, duration, prefix, json, servers)
         }
         Some(Cmd::Mouse { keyboard, evdev, spacenavd, config, prefix }) => {
             run_mouse(keyboard, evdev, spacenavd, config, prefix)

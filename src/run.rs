@@ -7,7 +7,8 @@ use controller::{
     Config, Controller, FnObserver, Kinematic, Observer, Plant, RunError, Runner, Scenario,
     Summary, Tick,
 };
-use runlog::{LogError, LogSettings, Logger, RunInfo};
+use runlog::{LogError, LogSettings, Logger, PropBox, RunInfo};
+use sim_rapier::Scene;
 use simulation::{
     ImageSettings, Simulation, SimulationError, SimulationSettings, scenario_scene,
     scenario_scene_name,
@@ -91,17 +92,27 @@ pub fn run_scenario_camera(
             settings.image = camera;
             let scene = scenario_scene(&scenario.name);
             let mut sim = Simulation::new(config, settings, &scene)?;
-            let scene = scenario_scene_name(&scenario.name);
+            let scene = (scenario_scene_name(&scenario.name), prop_boxes(&scene));
             run_on(sim.runner_mut(), scenario, log, Some(scene), progress, extra)
         }
     }
+}
+
+/// The props of `scene` as the log's `/scene` draws them (the head camera's colours).
+pub fn prop_boxes(scene: &Scene) -> Vec<PropBox> {
+    let colour = sim_rapier::camera::prop_colour;
+    scene
+        .props()
+        .iter()
+        .map(|p| PropBox::new(&p.name, &p.half_extents, &p.pose, colour(p.kind)))
+        .collect()
 }
 
 fn run_on<P: Plant>(
     runner: &mut Runner<P>,
     scenario: &Scenario,
     log: Option<&Path>,
-    scene: Option<&str>,
+    scene: Option<(&str, Vec<PropBox>)>,
     mut progress: impl FnMut(f64),
     extra: &mut [&mut dyn Observer],
 ) -> Result<Summary, RunFailure>
@@ -114,8 +125,8 @@ where
     let mut logger = match log {
         Some(path) => {
             let mut run = RunInfo::new(&scenario.name, &scenario.description, start.world);
-            if let Some(s) = scene {
-                run = run.scene(s);
+            if let Some((name, props)) = scene {
+                run = run.scene(name).props(props);
             }
             Some(Logger::create(path, &config, &start, &run, LogSettings::default())?)
         }

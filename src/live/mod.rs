@@ -17,6 +17,7 @@ pub mod ipc;
 pub mod payload;
 
 use std::fmt;
+use std::net::SocketAddr;
 use std::path::PathBuf;
 
 use serde::Serialize;
@@ -24,12 +25,13 @@ use serde::Serialize;
 use controller::{
     Command, Config, Controller, ControllerError, Kinematic, Observer, Plant, Runner,
 };
-use runlog::{LogError, LogSettings, Logger, RunInfo};
+use runlog::{LogError, LogSettings, Logger, PropBox, RunInfo};
 use sim_rapier::Scene;
-use simulation::{Simulation, SimulationError, SimulationSettings};
+use simulation::{Camera, Simulation, SimulationError, SimulationSettings, scene_by_name};
 
 use crate::World;
 use crate::offload::Offload;
+use crate::web::{self, CockpitInfo, Health, LiveServer, PageMessage, PageServer, WebError};
 use crate::words::count;
 
 pub use guard::{GuardSettings, GuardSettingsBuilder, InputGuard, Refusal};
@@ -66,6 +68,9 @@ pub enum LiveError {
     /// Another controller already runs on the service prefix (named with its process).
     #[error("{0}")]
     Busy(String),
+    /// The Foxglove server or the cockpit page.
+    #[error(transparent)]
+    Web(#[from] WebError),
 }
 
 /// Settings of [`run`].
@@ -85,6 +90,13 @@ pub struct LiveSettings {
     /// A tick that starts more than this after its deadline counts as late. Default 1 ms
     /// (a fifth of the period).
     pub late_threshold_ns: u64,
+    /// The Foxglove WebSocket server's address; `None`: no server (and no page). Default
+    /// 127.0.0.1:8765; port 0 takes any free port.
+    pub foxglove: Option<SocketAddr>,
+    /// The cockpit page's address; `None`: no page. Default 127.0.0.1:8080.
+    pub page: Option<SocketAddr>,
+    /// The Rapier world's scene, by name (`hidden-object`, `under-table`; default empty).
+    pub scene: Option<String>,
 }
 
 impl Default for LiveSettings {
@@ -96,6 +108,9 @@ impl Default for LiveSettings {
             log: None,
             guard: GuardSettings::default(),
             late_threshold_ns: 1_000_000,
+            foxglove: web::DEFAULT_FOXGLOVE.parse().ok(),
+            page: web::DEFAULT_PAGE.parse().ok(),
+            scene: None,
         }
     }
 }
@@ -119,6 +134,19 @@ impl LiveSettings {
         }
         if self.late_threshold_ns == 0 {
             return Err(LiveError::Settings("the lateness threshold must be positive".into()));
+        }
+        if self.page.is_some() && self.foxglove.is_none() {
+            return Err(LiveError::Settings(
+                "the cockpit page needs the Foxglove server (it is the page's data)".into(),
+            ));
+        }
+        if let Some(name) = &self.scene {
+            if self.world != World::Rapier {
+                return Err(LiveError::Settings(format!(
+                    "scene '{name}' needs the rapier world (--world rapier)"
+                )));
+            }
+            scene_by_name(name)?;
         }
         self.guard.validate()
     }
@@ -164,6 +192,24 @@ impl LiveSettingsBuilder {
     /// Sets [`LiveSettings::late_threshold_ns`].
     pub fn late_threshold_ns(mut self, ns: u64) -> Self {
         self.settings.late_threshold_ns = ns;
+        self
+    }
+
+    /// Sets [`LiveSettings::foxglove`].
+    pub fn foxglove(mut self, addr: Option<SocketAddr>) -> Self {
+        self.settings.foxglove = addr;
+        self
+    }
+
+    /// Sets [`LiveSettings::page`].
+    pub fn page(mut self, addr: Option<SocketAddr>) -> Self {
+        self.settings.page = addr;
+        self
+    }
+
+    /// Sets [`LiveSettings::scene`].
+    pub fn scene(mut self, name: Option<String>) -> Self {
+        self.settings.scene = name;
         self
     }
 
@@ -229,6 +275,14 @@ pub struct LiveReport {
     pub log_dropped: u64,
     /// The MCAP log written, if any.
     pub log: Option<String>,
+    /// Input samples from the cockpit page accepted (included in `inputs_accepted`).
+    pub page_inputs_accepted: u64,
+    /// Clients of the Foxglove server that had messages refused (no or wrong token).
+    pub clients_refused: u64,
+    /// Messages those clients sent (all refused; none moved the robot).
+    pub messages_refused: u64,
+    /// Most clients connected at once (viewers and pages).
+    pub max_viewers: u64,
 }
 
 impl fmt::Display for LiveReport {
@@ -267,6 +321,16 @@ impl fmt::Display for LiveReport {
             count(self.watchdog_trips, "watchdog trip"),
             count(self.controller_failures, "controller failure")
         )?;
+        if self.max_viewers > 0 || self.clients_refused > 0 {
+            write!(
+                f,
+                "\nviewers: at most {} at once; {} accepted from the page; {} refused ({})",
+                self.max_viewers,
+                count(self.page_inputs_accepted, "sample"),
+                count(self.clients_refused, "client"),
+                count(self.messages_refused, "message")
+            )?;
+        }
         if let Some(log) = &self.log {
             match self.log_dropped {
                 0 => write!(f, "\nlog: {log}")?,
@@ -290,12 +354,23 @@ fn period_ns(config: &Config) -> Result<u64, LiveError> {
     Ok((dt * 1e9).round() as u64)
 }
 
+/// What a live run says once its services are open, before the first tick.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ready {
+    /// One line: the world, the services, the period.
+    pub description: String,
+    /// The cockpit page's URL, with the run's token (`http://…/?token=…`).
+    pub page_url: Option<String>,
+    /// The Foxglove server (`ws://…`).
+    pub foxglove_url: Option<String>,
+}
+
 /// Runs the live loop until SIGINT/SIGTERM or the set duration; `ready` is called once the
-/// services are open (with a one-line description), before the first tick.
+/// services are open, before the first tick.
 pub fn run(
     config: Config,
     settings: &LiveSettings,
-    ready: impl FnMut(&str),
+    ready: impl FnMut(&Ready),
 ) -> Result<LiveReport, LiveError> {
     settings.validate()?;
     let n = config.robot.model.nq();
@@ -305,22 +380,98 @@ pub fn run(
         )));
     }
     period_ns(&config)?;
+    let camera = SimulationSettings::for_config(&config).map(|s| s.camera).unwrap_or_default();
     match settings.world {
         World::Kinematic => {
-            live_loop(Runner::new(Controller::new(config)?, Kinematic), settings, ready)
+            let runner = Runner::new(Controller::new(config)?, Kinematic);
+            live_loop(runner, settings, &[], &camera, ready)
         }
         World::Rapier => {
             let sim_settings = SimulationSettings::for_config(&config)?;
-            let sim = Simulation::new(config, sim_settings, &Scene::empty())?;
-            live_loop(sim.into_runner(), settings, ready)
+            let scene = match &settings.scene {
+                Some(name) => scene_by_name(name)?,
+                None => Scene::empty(),
+            };
+            let sim = Simulation::new(config, sim_settings, &scene)?;
+            let props = crate::prop_boxes(&scene);
+            live_loop(sim.into_runner(), settings, &props, &camera, ready)
         }
     }
+}
+
+/// Who steers when several inputs are fresh at once: the one that moved last. Each source has
+/// its own guard (sequence numbers, timestamps, watchdog); a source that sends zeros never
+/// takes the head from one that is moving it, and when the mover goes quiet or stale the
+/// other takes over.
+struct Inputs {
+    ipc: InputGuard,
+    page: InputGuard,
+    /// When each last had an accepted sample with a deflected axis (receiver clock, ns).
+    ipc_moved_ns: u64,
+    page_moved_ns: u64,
+}
+
+impl Inputs {
+    fn new(settings: GuardSettings) -> Inputs {
+        Inputs {
+            ipc: InputGuard::new(settings),
+            page: InputGuard::new(settings),
+            ipc_moved_ns: 0,
+            page_moved_ns: 0,
+        }
+    }
+
+    fn offer(&mut self, page: bool, s: &InputSample, now_ns: u64) -> bool {
+        let (guard, moved) = match page {
+            false => (&mut self.ipc, &mut self.ipc_moved_ns),
+            true => (&mut self.page, &mut self.page_moved_ns),
+        };
+        let ok = guard.offer(s, now_ns).is_ok();
+        if ok && s.command().axes.iter().any(|a| *a != 0.0) {
+            *moved = now_ns;
+        }
+        ok
+    }
+
+    /// The command of the tick at `now_ns` and who gave it.
+    fn command(&mut self, now_ns: u64) -> (Command, &'static str) {
+        let ipc = self.ipc.command(now_ns);
+        let page = self.page.command(now_ns);
+        match (self.ipc.is_fresh(), self.page.is_fresh()) {
+            (true, true) if self.page_moved_ns > self.ipc_moved_ns => (page, "page"),
+            (true, _) => (ipc, "iceoryx2"),
+            (false, true) => (page, "page"),
+            (false, false) => (Command::ZERO, "none"),
+        }
+    }
+
+    fn counters(&self) -> HealthCounters {
+        let (a, b) = (self.ipc.counters(), self.page.counters());
+        HealthCounters {
+            accepted: a.accepted + b.accepted,
+            refused_non_finite: a.refused_non_finite + b.refused_non_finite,
+            refused_out_of_range: a.refused_out_of_range + b.refused_out_of_range,
+            refused_sequence: a.refused_sequence + b.refused_sequence,
+            refused_timestamp: a.refused_timestamp + b.refused_timestamp,
+            watchdog_trips: a.watchdog_trips + b.watchdog_trips,
+            ..*a
+        }
+    }
+}
+
+/// The servers of a live run, when asked for.
+struct Servers {
+    foxglove: LiveServer,
+    page: Option<PageServer>,
+    max_viewers: u64,
 }
 
 fn live_loop<P: Plant>(
     mut runner: Runner<P>,
     settings: &LiveSettings,
-    mut ready: impl FnMut(&str),
+    props: &[PropBox],
+    camera: &Camera,
+    mut ready: impl FnMut(&Ready),
 ) -> Result<LiveReport, LiveError>
 where
     LiveError: From<P::Error>,
@@ -347,17 +498,50 @@ where
             other.node
         )));
     }
-    let mut logger = match &settings.log {
-        Some(path) => {
-            let run = RunInfo::new("live", "live steering over iceoryx2", world);
-            let start = runner.view();
-            let log = Logger::create(path, config, &start, &run, LogSettings::default())?;
-            Some(Offload::new(log, LOG_QUEUE_TICKS, start.planned.len()))
+    let token = web::new_token()?;
+    let mut servers = match settings.foxglove {
+        Some(addr) => {
+            let foxglove = LiveServer::start(addr, &token, "headsteer live")?;
+            let page = match settings.page {
+                Some(addr) => {
+                    let info = CockpitInfo {
+                        config,
+                        world,
+                        props,
+                        camera,
+                        websocket: &foxglove.url(),
+                        watchdog_ms: settings.guard.watchdog_ns as f64 / 1e6,
+                        mode: web::Mode::Live,
+                    };
+                    Some(PageServer::start(addr, web::cockpit_json(&info)?)?)
+                }
+                None => None,
+            };
+            Some(Servers { foxglove, page, max_viewers: 0 })
         }
         None => None,
     };
+    let mut logger = {
+        let run = RunInfo::new("live", "live steering over iceoryx2", world).props(props.to_vec());
+        let start = runner.view();
+        let log_settings = LogSettings::default();
+        let tap = servers.as_ref().map(|s| Box::new(s.foxglove.tap()) as Box<dyn runlog::Tap>);
+        let log = match (&settings.log, tap) {
+            (None, None) => None,
+            (Some(path), None) => Some(Logger::create(path, config, &start, &run, log_settings)?),
+            (path, Some(tap)) => Some(Logger::create_tapped(
+                path.as_deref(),
+                tap,
+                config,
+                &start,
+                &run,
+                log_settings,
+            )?),
+        };
+        log.map(|l| Offload::new(l, LOG_QUEUE_TICKS, start.planned.len()))
+    };
 
-    let mut guard = InputGuard::new(settings.guard);
+    let mut inputs = Inputs::new(settings.guard);
     let mut sample = StateSample::default();
     sample.fill(0, &published_state(&runner));
     sample.health = health::WATCHDOG;
@@ -366,12 +550,16 @@ where
         0 => String::new(),
         n => format!(" (removed the leftovers of {})", count(n as u64, "dead iceoryx2 node")),
     };
-    ready(&format!(
-        "headsteer live: {world} world, reading {}, publishing {} every {:.1} ms{leftovers}",
-        ipc::input_service(&settings.prefix),
-        ipc::state_service(&settings.prefix),
-        period as f64 / 1e6
-    ));
+    ready(&Ready {
+        description: format!(
+            "headsteer live: {world} world, reading {}, publishing {} every {:.1} ms{leftovers}",
+            ipc::input_service(&settings.prefix),
+            ipc::state_service(&settings.prefix),
+            period as f64 / 1e6
+        ),
+        page_url: servers.as_ref().and_then(|s| s.page.as_ref()).map(|p| p.url(&token)),
+        foxglove_url: servers.as_ref().map(|s| s.foxglove.url()),
+    });
 
     let mut ticker = clock::Ticker::new(period, settings.late_threshold_ns);
     let mut tick = 0u64;
@@ -389,9 +577,20 @@ where
             stopped_by = StopReason::Signal;
             break;
         }
-        let sinks = LiveSinks { state: &state_pub, log: logger.as_mut().map(|l| l as _) };
-        match live_tick(&mut runner, &mut guard, &input, sinks, &mut sample, &start, ticker.stats())
-        {
+        let sinks = LiveSinks {
+            state: &state_pub,
+            log: logger.as_mut().map(|l| l as _),
+            servers: servers.as_mut(),
+        };
+        match live_tick(
+            &mut runner,
+            &mut inputs,
+            &input,
+            sinks,
+            &mut sample,
+            &start,
+            ticker.stats(),
+        ) {
             Ok(()) => tick += 1,
             Err(e) => {
                 failure = Some(e);
@@ -403,16 +602,30 @@ where
         Some(l) => {
             let dropped = l.dropped();
             let finished = l.finish().map_err(|e| LiveError::Settings(format!("log: {e}")))?;
-            finished.finish()?;
+            finished.close()?;
             (settings.log.as_ref().map(|p| p.display().to_string()), dropped)
         }
         None => (None, 0),
+    };
+    let (clients_refused, messages_refused, max_viewers) = match servers {
+        Some(s) => {
+            let c = s.foxglove.counters();
+            let counts = (
+                c.refused_clients.load(std::sync::atomic::Ordering::Relaxed),
+                c.refused_messages.load(std::sync::atomic::Ordering::Relaxed),
+                s.max_viewers,
+            );
+            drop(s.page);
+            s.foxglove.stop();
+            counts
+        }
+        None => (0, 0, 0),
     };
     if let Some(e) = failure {
         return Err(e);
     }
     let stats = ticker.stats();
-    let c = guard.counters();
+    let c = inputs.counters();
     let state = runner.state();
     Ok(LiveReport {
         world: world.to_string(),
@@ -436,6 +649,10 @@ where
         fell: runner.plant().observation().is_some_and(|o| o.fell()),
         log_dropped,
         log,
+        page_inputs_accepted: inputs.page.counters().accepted,
+        clients_refused,
+        messages_refused,
+        max_viewers,
     })
 }
 
@@ -449,16 +666,21 @@ fn published_state<P: Plant>(runner: &Runner<P>) -> std::borrow::Cow<'_, control
     }
 }
 
-/// Where a live tick goes: the state service, and the log's queue.
+/// Where a live tick goes: the state service, the log's queue (which feeds the Foxglove
+/// server too), and the servers' health channel.
 struct LiveSinks<'a> {
     state: &'a ipc::StatePublisher,
     log: Option<&'a mut dyn Observer>,
+    servers: Option<&'a mut Servers>,
 }
+
+/// `/live/health` every this many ticks (20 Hz at 5 ms).
+const HEALTH_PERIOD: u64 = 10;
 
 /// One tick of the live loop: input, the loop's tick, the log's queue, the state.
 fn live_tick<P: Plant>(
     runner: &mut Runner<P>,
-    guard: &mut InputGuard,
+    inputs: &mut Inputs,
     input: &ipc::InputSubscriber,
     sinks: LiveSinks<'_>,
     sample: &mut StateSample,
@@ -469,8 +691,15 @@ where
     LiveError: From<P::Error>,
 {
     let mut refused = false;
-    ipc::drain(input, |s| refused |= guard.offer(s, start.now_ns).is_err())?;
-    let command: Command = guard.command(start.now_ns);
+    ipc::drain(input, |s| refused |= !inputs.offer(false, s, start.now_ns))?;
+    if let Some(servers) = &sinks.servers {
+        servers.foxglove.drain(|m| {
+            if let PageMessage::Input(s) = m {
+                refused |= !inputs.offer(true, &s, start.now_ns);
+            }
+        });
+    }
+    let (command, source) = inputs.command(start.now_ns);
     runner.tick(&command)?;
     if let Some(log) = sinks.log {
         log.observe(&runner.view()).map_err(|e| LiveError::Settings(format!("log: {e}")))?;
@@ -478,7 +707,8 @@ where
     let state = published_state(runner);
     let tick = state.tick;
     sample.fill(tick, &state);
-    let mut flags = if guard.is_fresh() { health::INPUT_FRESH } else { health::WATCHDOG };
+    let fresh = source != "none";
+    let mut flags = if fresh { health::INPUT_FRESH } else { health::WATCHDOG };
     if refused {
         flags |= health::REFUSED;
     }
@@ -489,7 +719,8 @@ where
         flags |= health::CONTROLLER_FAILURE;
     }
     let observation = runner.plant().observation();
-    if observation.is_some_and(|o| o.fell()) {
+    let fell = observation.is_some_and(|o| o.fell());
+    if fell {
         flags |= health::FELL;
     }
     match observation.and_then(|o| o.cop) {
@@ -500,10 +731,32 @@ where
         None => sample.cop = [f64::NAN; 2],
     }
     sample.health = flags;
-    let mut counters = *guard.counters();
+    let mut counters = inputs.counters();
     counters.late_ticks = stats.late;
     counters.worst_lateness_ns = stats.worst_lateness_ns;
     counters.missed_deadlines = stats.missed;
     sample.counters = counters;
+    if let Some(servers) = sinks.servers
+        && tick.is_multiple_of(HEALTH_PERIOD)
+    {
+        let viewers = servers.foxglove.viewers() as u64;
+        servers.max_viewers = servers.max_viewers.max(viewers);
+        let refused_clients =
+            servers.foxglove.counters().refused_clients.load(std::sync::atomic::Ordering::Relaxed);
+        let h = Health {
+            tick,
+            time: state.time,
+            input_fresh: fresh,
+            source,
+            watchdog_trips: counters.watchdog_trips,
+            refused: counters.refused(),
+            refused_clients,
+            late_ticks: stats.late,
+            worst_tick_ms: stats.worst_work_ns as f64 / 1e6,
+            fell,
+            viewers,
+        };
+        servers.foxglove.publish_health(&h, runlog::nanos(state.time));
+    }
     ipc::send(sinks.state, *sample)
 }

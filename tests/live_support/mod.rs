@@ -22,10 +22,11 @@ pub fn temp_dir(tag: &str) -> std::path::PathBuf {
     d
 }
 
-/// `headsteer live --prefix <prefix> <args>`, stdout and stderr captured.
+/// `headsteer live --prefix <prefix> --no-foxglove <args>`, stdout and stderr captured (the
+/// servers have tests of their own, tests/web.rs: here no ports are taken).
 pub fn spawn_live(prefix: &str, args: &[&str]) -> Child {
     Command::new(BIN)
-        .args(["live", "--prefix", prefix])
+        .args(["live", "--prefix", prefix, "--no-foxglove"])
         .args(args)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
@@ -168,10 +169,10 @@ pub fn wait_output(mut child: Child, timeout: Duration) -> std::process::Output 
     }
 }
 
-/// The JSON report `headsteer live --json` prints.
+/// The JSON report `headsteer live --json` prints (the last line of its standard output).
 pub fn report(out: &std::process::Output) -> serde_json::Value {
     assert!(out.status.success(), "live failed: {}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
-    serde_json::from_str(text.trim())
+    serde_json::from_str(text.trim().lines().last().unwrap_or(""))
         .unwrap_or_else(|e| panic!("not one JSON object ({e}): {text}"))
 }

@@ -70,7 +70,7 @@ def test_the_example_steers_a_running_live(tmp_path):
     prefix = f"hs-pytest-{os.getpid()}"
     log = tmp_path / "live.mcap"
     live = subprocess.Popen(
-        [exe, "live", "--prefix", prefix, "--duration", "10", "--json", "--log", str(log)],
+        [exe, "live", "--prefix", prefix, "--duration", "10", "--json", "--no-foxglove", "--log", str(log)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

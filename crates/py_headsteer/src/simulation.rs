@@ -51,6 +51,12 @@ struct Run {
     events: Vec<(usize, f64, Event)>,
 }
 
+/// A prop as the log's `/scene` draws it (the head camera's colours, as `headsteer run`).
+fn prop_box(p: &sim_rapier::Prop) -> runlog::PropBox {
+    let rgb = sim_rapier::camera::prop_colour(p.kind);
+    runlog::PropBox::new(&p.name, &p.half_extents, &p.pose, rgb)
+}
+
 fn run_ticks(
     sim: &mut RsSimulation,
     t: usize,
@@ -61,7 +67,11 @@ fn run_ticks(
     let mut logger = match log {
         Some((path, name, scene)) => {
             // The scene's name goes into the metadata: `headsteer replay` rebuilds the world.
-            let info = RunInfo::new(name, "run from Python", simulation::WORLD).scene(scene);
+            let props = scene_by_name(scene)
+                .map(|s| s.props().iter().map(prop_box).collect())
+                .unwrap_or_default();
+            let info =
+                RunInfo::new(name, "run from Python", simulation::WORLD).scene(scene).props(props);
             let config = runner.controller().config().clone();
             Some(Logger::create(path, &config, &runner.view(), &info, Default::default())?)
         }

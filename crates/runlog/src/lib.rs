@@ -12,11 +12,15 @@
 //! | `/controller/state` | `headsteer.ControllerState` | every tick, and tick 0 |
 //! | `/controller/footsteps` | `headsteer.Footsteps` | tick 0 and on change |
 //! | `/tf` | `foxglove.FrameTransforms` | every `visual_period` ticks |
-//! | `/scene` | `foxglove.SceneUpdate` | every `visual_period` ticks |
+//! | `/scene` | `foxglove.SceneUpdate` | every `visual_period` ticks (with the props) |
 //! | `/scene/footprints` | `foxglove.SceneUpdate` | tick 0 and on change |
 //! | `/robot_description` | `std_msgs/String` | once (the URDF) |
 //! | `/log` | `foxglove.Log` | on events |
 //! | `/sim/measured` | `headsteer.SimMeasured` | every tick of a measured world |
+//!
+//! A [`Tap`] given to [`Logger::tapped`] receives every channel and message as well, byte for
+//! byte (the live server publishes them to Foxglove and the cockpit page); a tapped logger
+//! may have no file at all.
 //!
 //! [`Logger`] writes a run as an observer of the controller's loop ([`controller::Observer`]);
 //! [`LogFile`] reads one back. Log and publish times are the simulated time in nanoseconds,
@@ -38,7 +42,7 @@ pub use msg::{
     nanos, phase_name,
 };
 pub use read::{LogFile, RunMeta};
-pub use writer::Logger;
+pub use writer::{Logger, Tap};
 
 /// Topic names.
 pub mod topics {
@@ -157,6 +161,45 @@ pub struct RunInfo {
     /// `scene`); `None`: not recorded (the kinematic world, or logs of older versions), and a
     /// replay takes the scenario's scene ([`crate::sim::scenario_scene`]).
     pub scene: Option<String>,
+    /// The world's props, drawn as the entity `props` of every `/scene` update (none: the
+    /// entity is left out, and the file is the same as before props were logged).
+    pub props: Vec<PropBox>,
+}
+
+/// A static box of the scene, as `/scene` draws it (plain data: the logger knows no
+/// simulator).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PropBox {
+    /// The prop's name.
+    pub name: String,
+    /// Full sizes along the box's own x, y, z (m).
+    pub size: [f64; 3],
+    /// Centre in the world (m).
+    pub position: [f64; 3],
+    /// Orientation in the world, unit quaternion `[x, y, z, w]`.
+    pub orientation: [f64; 4],
+    /// Colour, RGBA in 0..=1.
+    pub rgba: [f32; 4],
+}
+
+impl PropBox {
+    /// A box of half sizes `half_extents` at `pose` (its centre, world frame), opaque `rgb`.
+    pub fn new(
+        name: &str,
+        half_extents: &nalgebra::Vector3<f64>,
+        pose: &nalgebra::Isometry3<f64>,
+        rgb: [u8; 3],
+    ) -> PropBox {
+        let t = pose.translation.vector;
+        let q = pose.rotation.quaternion();
+        PropBox {
+            name: name.to_string(),
+            size: [2.0 * half_extents.x, 2.0 * half_extents.y, 2.0 * half_extents.z],
+            position: [t.x, t.y, t.z],
+            orientation: [q.i, q.j, q.k, q.w],
+            rgba: [rgb[0] as f32 / 255.0, rgb[1] as f32 / 255.0, rgb[2] as f32 / 255.0, 1.0],
+        }
+    }
 }
 
 impl RunInfo {
@@ -167,12 +210,19 @@ impl RunInfo {
             description: description.to_string(),
             world: world.to_string(),
             scene: None,
+            props: Vec::new(),
         }
     }
 
     /// In the scene called `name` (see the field `scene`).
     pub fn scene(mut self, name: &str) -> RunInfo {
         self.scene = Some(name.to_string());
+        self
+    }
+
+    /// With these props on `/scene`.
+    pub fn props(mut self, props: Vec<PropBox>) -> RunInfo {
+        self.props = props;
         self
     }
 }

@@ -443,8 +443,9 @@ pub(crate) struct FrameTransforms<'a> {
     pub transforms: &'a [FrameTransform<'a>],
 }
 
+/// A Foxglove sphere or cube primitive (the two have the same fields).
 #[derive(Debug, Serialize)]
-pub(crate) struct Sphere {
+pub(crate) struct Primitive {
     pub pose: FxPose,
     pub size: V3,
     pub color: Color,
@@ -478,8 +479,8 @@ pub(crate) struct Entity<'a> {
     pub frame_locked: bool,
     pub metadata: [(); 0],
     pub arrows: [(); 0],
-    pub cubes: [(); 0],
-    pub spheres: &'a [Sphere],
+    pub cubes: &'a [Primitive],
+    pub spheres: &'a [Primitive],
     pub cylinders: [(); 0],
     pub lines: &'a [Line<'a>],
     pub triangles: [(); 0],

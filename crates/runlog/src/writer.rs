@@ -12,10 +12,12 @@ use zmp_preview::FootPose;
 
 use crate::msg::{
     CameraCalibrationMsg, Color, ControllerStateMsg, Duration, Entity, FootstepMsg, FootstepsMsg,
-    FrameTransform, FrameTransforms, FxPose, InputMsg, Level, Line, LogMsg, Q4, RawImageMsg,
-    SceneUpdate, SimMeasuredMsg, Sphere, StringMsg, Time, V3, base64_into, nanos, phase_name,
+    FrameTransform, FrameTransforms, FxPose, InputMsg, Level, Line, LogMsg, Primitive, Q4,
+    RawImageMsg, SceneUpdate, SimMeasuredMsg, StringMsg, Time, V3, base64_into, nanos, phase_name,
 };
-use crate::{FORMAT, LogError, LogSettings, META_NAME, RunInfo, WORLD_FRAME, schema, topics};
+use crate::{
+    FORMAT, LogError, LogSettings, META_NAME, PropBox, RunInfo, WORLD_FRAME, schema, topics,
+};
 
 struct Channels {
     raw: u16,
@@ -32,11 +34,34 @@ struct Channels {
     camera: Option<(u16, u16)>,
 }
 
-/// Writes JSON messages into an MCAP writer, reusing one buffer.
+/// A second destination for everything a [`Logger`] writes: every channel, then every
+/// message, with the bytes that go into the MCAP file. The live server is one: it publishes
+/// them over the Foxglove WebSocket protocol. Called on the logger's thread; it must not
+/// block (a live logger runs behind a queue, and a stalled tap would fill it).
+pub trait Tap: Send {
+    /// Channel `id` (the MCAP channel id, when there is a file) is `topic`, JSON with the
+    /// JSON Schema `schema` called `schema_name`. Called before the channel's first message.
+    fn channel(
+        &mut self,
+        id: u16,
+        topic: &str,
+        schema_name: &str,
+        schema: &[u8],
+        metadata: &BTreeMap<String, String>,
+    );
+
+    /// A message on channel `id`, logged at `log_time_ns` (simulated time).
+    fn message(&mut self, id: u16, log_time_ns: u64, data: &[u8]);
+}
+
+/// Writes JSON messages into an MCAP writer and/or a tap, reusing one buffer.
 struct Sink<W: Write + Seek> {
-    writer: mcap::Writer<W>,
+    writer: Option<mcap::Writer<W>>,
+    tap: Option<Box<dyn Tap>>,
     buf: Vec<u8>,
     sequence: u32,
+    /// Channel ids when there is no file.
+    next_channel: u16,
 }
 
 impl<W: Write + Seek> Sink<W> {
@@ -44,13 +69,18 @@ impl<W: Write + Seek> Sink<W> {
         self.buf.clear();
         serde_json::to_writer(&mut self.buf, msg).map_err(|e| LogError::Write(e.to_string()))?;
         self.sequence = self.sequence.wrapping_add(1);
-        let header = mcap::records::MessageHeader {
-            channel_id: channel,
-            sequence: self.sequence,
-            log_time: time_ns,
-            publish_time: time_ns,
-        };
-        self.writer.write_to_known_channel(&header, &self.buf)?;
+        if let Some(writer) = &mut self.writer {
+            let header = mcap::records::MessageHeader {
+                channel_id: channel,
+                sequence: self.sequence,
+                log_time: time_ns,
+                publish_time: time_ns,
+            };
+            writer.write_to_known_channel(&header, &self.buf)?;
+        }
+        if let Some(tap) = &mut self.tap {
+            tap.message(channel, time_ns, &self.buf);
+        }
         Ok(())
     }
 
@@ -62,8 +92,20 @@ impl<W: Write + Seek> Sink<W> {
         metadata: BTreeMap<String, String>,
     ) -> Result<u16, LogError> {
         let data = serde_json::to_vec(&schema).map_err(|e| LogError::Write(e.to_string()))?;
-        let id = self.writer.add_schema(schema_name, "jsonschema", &data)?;
-        Ok(self.writer.add_channel(id, topic, "json", &metadata)?)
+        let id = match &mut self.writer {
+            Some(writer) => {
+                let schema_id = writer.add_schema(schema_name, "jsonschema", &data)?;
+                writer.add_channel(schema_id, topic, "json", &metadata)?
+            }
+            None => {
+                self.next_channel += 1;
+                self.next_channel
+            }
+        };
+        if let Some(tap) = &mut self.tap {
+            tap.channel(id, topic, schema_name, &data, &metadata);
+        }
+        Ok(id)
     }
 }
 
@@ -81,6 +123,7 @@ pub struct Logger<W: Write + Seek> {
     tick: u64,
     tf: Vec<(V3, Q4)>,
     points: Vec<V3>,
+    props: Vec<Primitive>,
 }
 
 impl Logger<BufWriter<File>> {
@@ -92,23 +135,63 @@ impl Logger<BufWriter<File>> {
         run: &RunInfo,
         settings: LogSettings,
     ) -> Result<Self, LogError> {
-        let path = path.as_ref();
-        let io = |e: std::io::Error| LogError::Io {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        };
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(io)?;
-        }
-        let file = File::create(path).map_err(io)?;
-        Logger::new(BufWriter::new(file), config, start, run, settings)
+        Logger::new(create_file(path.as_ref())?, config, start, run, settings)
     }
+
+    /// [`Logger::tapped`], into the file `path` when there is one.
+    pub fn create_tapped(
+        path: Option<&Path>,
+        tap: Box<dyn Tap>,
+        config: &Config,
+        start: &Tick<'_>,
+        run: &RunInfo,
+        settings: LogSettings,
+    ) -> Result<Self, LogError> {
+        let file = path.map(create_file).transpose()?;
+        Logger::tapped(file, tap, config, start, run, settings)
+    }
+}
+
+/// Creates the file `path` (and its folder).
+fn create_file(path: &Path) -> Result<BufWriter<File>, LogError> {
+    let io = |e: std::io::Error| LogError::Io {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(io)?;
+    }
+    Ok(BufWriter::new(File::create(path).map_err(io)?))
 }
 
 impl<W: Write + Seek> Logger<W> {
     /// Starts a log on `w` and records the `start` of a run of the robot of `config` (tick 0).
     pub fn new(
         w: W,
+        config: &Config,
+        start: &Tick<'_>,
+        run: &RunInfo,
+        settings: LogSettings,
+    ) -> Result<Self, LogError> {
+        Logger::open(Some(w), None, config, start, run, settings)
+    }
+
+    /// A logger that hands every channel and message to `tap` as well, and writes them on `w`
+    /// when there is one (a live run without `--log` has none).
+    pub fn tapped(
+        w: Option<W>,
+        tap: Box<dyn Tap>,
+        config: &Config,
+        start: &Tick<'_>,
+        run: &RunInfo,
+        settings: LogSettings,
+    ) -> Result<Self, LogError> {
+        Logger::open(w, Some(tap), config, start, run, settings)
+    }
+
+    fn open(
+        w: Option<W>,
+        tap: Option<Box<dyn Tap>>,
         config: &Config,
         start: &Tick<'_>,
         run: &RunInfo,
@@ -122,8 +205,12 @@ impl<W: Write + Seek> Logger<W> {
             .compression_threads(0)
             .profile("")
             .library(format!("headsteer {}", env!("CARGO_PKG_VERSION")));
-        let writer = options.create(w)?;
-        let mut sink = Sink { writer, buf: Vec::with_capacity(16 * 1024), sequence: 0 };
+        let writer = match w {
+            Some(w) => Some(options.create(w)?),
+            None => None,
+        };
+        let mut sink =
+            Sink { writer, tap, buf: Vec::with_capacity(16 * 1024), sequence: 0, next_channel: 0 };
         let model = config.robot.model.clone();
         let joint_names: Vec<&str> = model.joint_names().collect();
         let joints_json =
@@ -148,10 +235,12 @@ impl<W: Write + Seek> Logger<W> {
         if let Some(scene) = &run.scene {
             meta.insert("scene".to_string(), scene.clone());
         }
-        sink.writer.write_metadata(&mcap::records::Metadata {
-            name: META_NAME.to_string(),
-            metadata: meta,
-        })?;
+        if let Some(writer) = &mut sink.writer {
+            writer.write_metadata(&mcap::records::Metadata {
+                name: META_NAME.to_string(),
+                metadata: meta,
+            })?;
+        }
 
         let none = BTreeMap::new;
         let joints = BTreeMap::from([("joint_names".to_string(), joints_json)]);
@@ -218,6 +307,7 @@ impl<W: Write + Seek> Logger<W> {
             tick: 0,
             tf: Vec::new(),
             points: Vec::new(),
+            props: run.props.iter().map(prop_cube).collect(),
         };
         logger.event(
             0,
@@ -315,12 +405,21 @@ impl<W: Write + Seek> Logger<W> {
         Ok(())
     }
 
-    /// Writes the summary and index and returns the underlying writer (flushed).
-    pub fn finish(mut self) -> Result<W, LogError> {
-        self.sink.writer.finish()?;
-        let mut w = self.sink.writer.into_inner();
+    /// Writes the summary and index and returns the underlying writer (flushed); an error
+    /// for a tapped logger without a file ([`Logger::close`]).
+    pub fn finish(self) -> Result<W, LogError> {
+        self.close()?.ok_or_else(|| LogError::Settings("this logger has no file".into()))
+    }
+
+    /// Ends the log: the file's summary and index when there is a file (returned, flushed).
+    pub fn close(mut self) -> Result<Option<W>, LogError> {
+        let Some(mut writer) = self.sink.writer.take() else {
+            return Ok(None);
+        };
+        writer.finish()?;
+        let mut w = writer.into_inner();
         w.flush()?;
-        Ok(w)
+        Ok(Some(w))
     }
 
     /// Ticks recorded so far.
@@ -487,7 +586,7 @@ impl<W: Write + Seek> Logger<W> {
         }
         let polygon_lines = [line(LINE_STRIP, 0.004, &self.points[..n_poly], &[], BLUE)];
         let circle_lines = [line(LINE_STRIP, 0.004, &self.points[n_poly..], &[], ORANGE)];
-        let dot = |x: f64, y: f64, color| Sphere {
+        let dot = |x: f64, y: f64, color| Primitive {
             pose: FxPose { position: V3::new(x, y, Z), orientation: Q4::IDENTITY },
             size: V3::new(0.03, 0.03, 0.03),
             color,
@@ -515,7 +614,25 @@ impl<W: Write + Seek> Logger<W> {
         if sim.is_some() {
             entities.push(entity(ts, "cop", &cops, &[]));
         }
+        if !self.props.is_empty() {
+            let mut props = entity(ts, "props", &[], &[]);
+            props.cubes = &self.props;
+            entities.push(props);
+        }
         self.sink.put(self.ch.scene, t, &SceneUpdate { deletions: [], entities: &entities })
+    }
+}
+
+fn prop_cube(p: &PropBox) -> Primitive {
+    let [x, y, z, w] = p.orientation;
+    let [r, g, b, a] = p.rgba;
+    Primitive {
+        pose: FxPose {
+            position: V3::new(p.position[0], p.position[1], p.position[2]),
+            orientation: Q4 { x: x as f32, y: y as f32, z: z as f32, w: w as f32 },
+        },
+        size: V3::new(p.size[0], p.size[1], p.size[2]),
+        color: Color::rgba(r, g, b, a),
     }
 }
 
@@ -553,7 +670,12 @@ fn line<'a>(
     }
 }
 
-fn entity<'a>(ts: Time, id: &'a str, spheres: &'a [Sphere], lines: &'a [Line<'a>]) -> Entity<'a> {
+fn entity<'a>(
+    ts: Time,
+    id: &'a str,
+    spheres: &'a [Primitive],
+    lines: &'a [Line<'a>],
+) -> Entity<'a> {
     Entity {
         timestamp: ts,
         frame_id: WORLD_FRAME,
@@ -562,7 +684,7 @@ fn entity<'a>(ts: Time, id: &'a str, spheres: &'a [Sphere], lines: &'a [Line<'a>
         frame_locked: false,
         metadata: [],
         arrows: [],
-        cubes: [],
+        cubes: &[],
         spheres,
         cylinders: [],
         lines,

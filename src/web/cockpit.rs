@@ -1,0 +1,136 @@
+//! `/cockpit.json`: everything static the page draws, as plain data (the page parses no URDF
+//! and no mesh format): the robot's visual shapes per link, the props, the head camera's
+//! optics, the sole size, the safe radius, and where the WebSocket server is.
+//! `web/README.md` documents the format.
+
+use serde_json::{Value, json};
+
+use controller::Config;
+use runlog::PropBox;
+use simulation::Camera;
+
+use super::WebError;
+use super::server::{INPUT_TOPIC, PLAYBACK_TOPIC};
+
+/// What the page is for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mode {
+    /// `headsteer live`: steer.
+    Live,
+    /// `headsteer view`: play a log back from `start_s` to `end_s` (s).
+    View {
+        /// First time of the log (s).
+        start_s: f64,
+        /// Last time of the log (s).
+        end_s: f64,
+    },
+}
+
+/// The static facts of a run that the page needs.
+pub struct CockpitInfo<'a> {
+    /// The robot and its URDF.
+    pub config: &'a Config,
+    /// `kinematic` or `rapier`.
+    pub world: &'a str,
+    /// The world's props.
+    pub props: &'a [PropBox],
+    /// The head camera (link and fields of view).
+    pub camera: &'a Camera,
+    /// `ws://…` of the Foxglove server.
+    pub websocket: &'a str,
+    /// The input watchdog (ms).
+    pub watchdog_ms: f64,
+    /// Live or view.
+    pub mode: Mode,
+}
+
+/// The body of `/cockpit.json`.
+pub fn cockpit_json(info: &CockpitInfo<'_>) -> Result<String, WebError> {
+    let config = info.config;
+    let robot = urdf_rs::read_from_string(&config.robot.urdf)
+        .map_err(|e| WebError::Channel(format!("the robot's URDF: {e}")))?;
+    let links: Vec<Value> = robot
+        .links
+        .iter()
+        .filter(|l| !l.visual.is_empty())
+        .map(|l| {
+            let shapes: Vec<Value> =
+                l.visual.iter().flat_map(|v| visual_shapes(v, &robot.materials)).collect();
+            json!({"name": l.name, "shapes": shapes})
+        })
+        .collect();
+    let props: Vec<Value> = info
+        .props
+        .iter()
+        .map(|p| {
+            json!({
+                "name": p.name, "type": "box", "size": p.size,
+                "xyz": p.position, "quat": p.orientation, "rgba": p.rgba,
+            })
+        })
+        .collect();
+    let frame = info.camera.frame.clone().unwrap_or(config.robot.config.frames.head_camera.clone());
+    let feet = config.robot.config.feet;
+    let mut page = json!({
+        "mode": match info.mode { Mode::Live => "live", Mode::View { .. } => "view" },
+        "robot": config.robot.config.name,
+        "world": info.world,
+        "websocket": info.websocket,
+        "input_topic": INPUT_TOPIC,
+        "publish_hz": 100,
+        "watchdog_ms": info.watchdog_ms,
+        "camera": {
+            "frame": frame, "fov_x": info.camera.h_fov, "fov_y": info.camera.v_fov,
+            "near": 0.02, "far": 40.0,
+        },
+        "sole": {"length": feet.length, "width": feet.width},
+        "safe_radius": config.stepping.safe_radius,
+        "links": links,
+        "props": props,
+    });
+    if let Mode::View { start_s, end_s } = info.mode {
+        page["playback_topic"] = json!(PLAYBACK_TOPIC);
+        page["view"] = json!({"start_s": start_s, "end_s": end_s});
+    }
+    serde_json::to_string(&page).map_err(|e| WebError::Channel(e.to_string()))
+}
+
+/// A visual's shapes: boxes, cylinders and spheres as they are; a capsule as a cylinder and
+/// two spheres; meshes are not sent (yet).
+fn visual_shapes(v: &urdf_rs::Visual, materials: &[urdf_rs::Material]) -> Vec<Value> {
+    use urdf_rs::Geometry as G;
+    let rgba = colour(v.material.as_ref(), materials);
+    let (xyz, rpy) = (v.origin.xyz.0, v.origin.rpy.0);
+    let rotation = nalgebra::UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+    let q = rotation.quaternion();
+    let quat = [q.i, q.j, q.k, q.w];
+    let shape = |mut s: Value, offset: [f64; 3]| {
+        let o = rotation * nalgebra::Vector3::from(offset);
+        s["xyz"] = json!([xyz[0] + o.x, xyz[1] + o.y, xyz[2] + o.z]);
+        s["quat"] = json!(quat);
+        s["rgba"] = json!(rgba);
+        s
+    };
+    match &v.geometry {
+        G::Box { size } => vec![shape(json!({"type": "box", "size": size.0}), [0.0; 3])],
+        G::Cylinder { radius, length } => {
+            vec![shape(json!({"type": "cylinder", "radius": radius, "length": length}), [0.0; 3])]
+        }
+        G::Sphere { radius } => vec![shape(json!({"type": "sphere", "radius": radius}), [0.0; 3])],
+        G::Capsule { radius, length } => vec![
+            shape(json!({"type": "cylinder", "radius": radius, "length": length}), [0.0; 3]),
+            shape(json!({"type": "sphere", "radius": radius}), [0.0, 0.0, length / 2.0]),
+            shape(json!({"type": "sphere", "radius": radius}), [0.0, 0.0, -length / 2.0]),
+        ],
+        G::Mesh { .. } => Vec::new(),
+    }
+}
+
+/// A visual's colour: its own, else its named material's, else a light grey.
+fn colour(m: Option<&urdf_rs::Material>, materials: &[urdf_rs::Material]) -> [f64; 4] {
+    let named =
+        |name: &str| materials.iter().find(|g| g.name == name).and_then(|g| g.color.clone());
+    m.and_then(|m| m.color.clone().or_else(|| named(&m.name)))
+        .map(|c| c.rgba.0)
+        .unwrap_or([0.75, 0.76, 0.78, 1.0])
+}
