@@ -32,7 +32,7 @@ use headsteer::sim::soak;
 use headsteer::words::{count, count_w};
 use headsteer::{
     Config, ControllerError, FnObserver, ImageSettings, Observer, Scenario, SimulationSettings,
-    Summary, Tick, World, plot, replay, run_scenario_camera,
+    Summary, Tick, World, plot, replay, run_scenario_camera, scene_by_name,
 };
 use headsteer::{live, mouse, web};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
@@ -128,6 +128,21 @@ enum Cmd {
         /// Output folder (default: FILE.figures/ next to the log).
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+    },
+    /// Watch a logged run in the cockpit page (and Foxglove): play, pause, speed, seek.
+    View {
+        /// The MCAP log.
+        #[arg(value_name = "FILE.mcap")]
+        file: PathBuf,
+        /// The cockpit page's address.
+        #[arg(long, value_name = "ADDR", default_value = web::DEFAULT_PAGE)]
+        web: SocketAddr,
+        /// The Foxglove WebSocket server's address (port 0: any free port).
+        #[arg(long, value_name = "ADDR", default_value = web::DEFAULT_FOXGLOVE)]
+        foxglove: SocketAddr,
+        /// Stop serving after this many seconds (default: until Ctrl-C).
+        #[arg(long, value_name = "S")]
+        duration: Option<f64>,
     },
     /// List the built-in scenarios.
     Scenarios,
@@ -548,6 +563,51 @@ fn run_live(
     Ok(())
 }
 
+/// `headsteer view`: the log's robot, world and props, served until Ctrl-C.
+fn view(
+    file: &Path,
+    page: SocketAddr,
+    foxglove: SocketAddr,
+    duration: Option<f64>,
+) -> CliResult<()> {
+    if let Some(d) = duration
+        && !(d.is_finite() && d >= 0.0)
+    {
+        return Err(format!("--duration {d} s must be a non-negative number").into());
+    }
+    let rec =
+        headsteer::log::Recording::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let config = rec.log.meta.config()?;
+    let props = match &rec.log.meta.scene {
+        Some(name) => headsteer::prop_boxes(&scene_by_name(name)?),
+        None => Vec::new(),
+    };
+    let camera = SimulationSettings::for_config(&config).map(|s| s.camera).unwrap_or_default();
+    let info = web::CockpitInfo {
+        config: &config,
+        world: &rec.log.meta.world,
+        props: &props,
+        camera: &camera,
+        websocket: "",
+        watchdog_ms: 0.0,
+        mode: web::Mode::Live,
+    };
+    let settings = web::view::ViewSettings { foxglove, page, duration };
+    web::view::serve(&rec, info, &settings, |ready| {
+        println!("cockpit: {}", ready.page_url);
+        println!("foxglove: {}", ready.foxglove_url);
+        let _ = std::io::Write::flush(&mut std::io::stdout());
+        eprintln!(
+            "headsteer view: {} ({:.1} s of {} in the {} world); stop with Ctrl-C",
+            file.display(),
+            ready.span.1,
+            rec.log.meta.scenario,
+            rec.log.meta.world
+        );
+    })?;
+    Ok(())
+}
+
 /// What `headsteer mouse` says on stderr while it publishes.
 struct MouseStatus {
     from: String,
@@ -665,6 +725,7 @@ fn main() -> ExitCode {
         Some(Cmd::Replay { file }) => {
             replay::replay_file(&file).map(|r| println!("{r}")).map_err(Into::into)
         }
+        Some(Cmd::View { file, web, foxglove, duration }) => view(&file, web, foxglove, duration),
         Some(Cmd::Plot { file, out }) => {
             let out = out.unwrap_or_else(|| plot::default_out(&file));
             plot::plot_file(&file, out)

@@ -11,6 +11,7 @@
 pub mod cockpit;
 pub mod page;
 pub mod server;
+pub mod view;
 
 use std::net::SocketAddr;
 

@@ -112,6 +112,12 @@ fn respond(request: &tiny_http::Request, hosts: &Option<Vec<String>>, cockpit: &
         "" => "index.html",
         n => n,
     };
+    if name == "favicon.ico" {
+        return with_headers(
+            tiny_http::Response::from_data(Vec::new()).with_status_code(204),
+            "image/x-icon",
+        );
+    }
     if name == "cockpit.json" {
         return file(cockpit.as_bytes().to_vec(), "application/json");
     }
