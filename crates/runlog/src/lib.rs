@@ -41,7 +41,7 @@ pub use msg::{
     InputMsg, Level, LogMsg, Pose, Quaternion, SimMeasuredMsg, StringMsg, Time, Vector2, Vector3,
     nanos, phase_name,
 };
-pub use read::{LogFile, RunMeta};
+pub use read::{LogFile, RecordedChannel, Recording, RunMeta};
 pub use writer::{Logger, Tap};
 
 /// Topic names.

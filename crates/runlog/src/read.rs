@@ -136,6 +136,89 @@ fn damaged(e: mcap::McapError) -> LogError {
     }
 }
 
+/// Hands every message of the log `bytes` to `f`, in file order.
+fn each_message(
+    bytes: &[u8],
+    mut f: impl FnMut(&mcap::Message<'_>) -> Result<(), LogError>,
+) -> Result<(), LogError> {
+    // The sans-io reader with a record length limit: a corrupt length inside a chunk must
+    // give an error, not a huge allocation (mcap's MessageStream sets no limit there), and
+    // chunk CRCs are checked before any of a chunk's records are used.
+    let options = mcap::sans_io::LinearReaderOptions::default()
+        .with_record_length_limit(MAX_RECORD)
+        .with_validate_chunk_crcs(true)
+        .with_prevalidate_chunk_crcs(true);
+    let mut reader = mcap::sans_io::MessageReader::new_with_options(options);
+    let mut rest = bytes;
+    while let Some(event) = reader.next_event() {
+        match event.map_err(damaged)? {
+            mcap::sans_io::MessageReadEvent::ReadRequest(need) => {
+                let n = need.min(rest.len());
+                reader.insert(n).copy_from_slice(&rest[..n]);
+                reader.notify_read(n);
+                rest = &rest[n..];
+            }
+            mcap::sans_io::MessageReadEvent::Message(m) => f(&m)?,
+        }
+    }
+    Ok(())
+}
+
+/// A channel of a [`Recording`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordedChannel {
+    /// The MCAP channel id.
+    pub id: u16,
+    /// Its topic.
+    pub topic: String,
+    /// Its schema's name (JSON Schema).
+    pub schema_name: String,
+    /// Its schema (JSON Schema bytes).
+    pub schema: Vec<u8>,
+    /// Its metadata.
+    pub metadata: BTreeMap<String, String>,
+}
+
+/// A run log's every channel and message, as written, in log-time order: what
+/// `headsteer view` plays back to the cockpit page and Foxglove.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    /// The log, read and checked.
+    pub log: LogFile,
+    /// Every channel.
+    pub channels: Vec<RecordedChannel>,
+    /// Every message: channel id, log time (ns), the JSON bytes; sorted by time (stable).
+    pub messages: Vec<(u16, u64, Vec<u8>)>,
+}
+
+impl Recording {
+    /// Reads a log file completely.
+    pub fn read(path: impl AsRef<Path>) -> Result<Recording, LogError> {
+        let path = path.as_ref();
+        let bytes = std::fs::read(path).map_err(|e| LogError::Io {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        let log = LogFile::from_bytes(&bytes)?;
+        let mut channels: BTreeMap<u16, RecordedChannel> = BTreeMap::new();
+        let mut messages = Vec::new();
+        each_message(&bytes, |m| {
+            let c = &m.channel;
+            channels.entry(c.id).or_insert_with(|| RecordedChannel {
+                id: c.id,
+                topic: c.topic.clone(),
+                schema_name: c.schema.as_ref().map_or(String::new(), |s| s.name.clone()),
+                schema: c.schema.as_ref().map_or(Vec::new(), |s| s.data.to_vec()),
+                metadata: c.metadata.clone(),
+            });
+            messages.push((c.id, m.log_time, m.data.to_vec()));
+            Ok(())
+        })?;
+        messages.sort_by_key(|(_, t, _)| *t);
+        Ok(Recording { log, channels: channels.into_values().collect(), messages })
+    }
+}
+
 impl LogFile {
     /// Reads a log file.
     pub fn read(path: impl AsRef<Path>) -> Result<LogFile, LogError> {
@@ -216,48 +299,29 @@ impl LogFile {
             sim: Vec::new(),
             channels,
         };
-        // The sans-io reader with a record length limit: a corrupt length inside a chunk must
-        // give an error, not a huge allocation (mcap's MessageStream sets no limit there), and
-        // chunk CRCs are checked before any of a chunk's records are used.
-        let options = mcap::sans_io::LinearReaderOptions::default()
-            .with_record_length_limit(MAX_RECORD)
-            .with_validate_chunk_crcs(true)
-            .with_prevalidate_chunk_crcs(true);
-        let mut reader = mcap::sans_io::MessageReader::new_with_options(options);
-        let mut rest = bytes;
-        while let Some(event) = reader.next_event() {
-            let m = match event.map_err(damaged)? {
-                mcap::sans_io::MessageReadEvent::ReadRequest(need) => {
-                    let n = need.min(rest.len());
-                    reader.insert(n).copy_from_slice(&rest[..n]);
-                    reader.notify_read(n);
-                    rest = &rest[n..];
-                    continue;
-                }
-                mcap::sans_io::MessageReadEvent::Message(m) => m,
-            };
+        each_message(bytes, |m| {
             let data = &m.data[..];
             match m.channel.topic.as_str() {
-                topics::INPUT_RAW => parse(topics::INPUT_RAW, log.raw.len(), data, &mut log.raw)?,
+                topics::INPUT_RAW => parse(topics::INPUT_RAW, log.raw.len(), data, &mut log.raw),
                 topics::INPUT_FILTERED => {
-                    parse(topics::INPUT_FILTERED, log.filtered.len(), data, &mut log.filtered)?
+                    parse(topics::INPUT_FILTERED, log.filtered.len(), data, &mut log.filtered)
                 }
                 topics::CONTROLLER_STATE => {
-                    parse(topics::CONTROLLER_STATE, log.states.len(), data, &mut log.states)?
+                    parse(topics::CONTROLLER_STATE, log.states.len(), data, &mut log.states)
                 }
                 topics::CONTROLLER_FOOTSTEPS => parse(
                     topics::CONTROLLER_FOOTSTEPS,
                     log.footsteps.len(),
                     data,
                     &mut log.footsteps,
-                )?,
-                topics::LOG => parse(topics::LOG, log.logs.len(), data, &mut log.logs)?,
+                ),
+                topics::LOG => parse(topics::LOG, log.logs.len(), data, &mut log.logs),
                 topics::SIM_MEASURED => {
-                    parse(topics::SIM_MEASURED, log.sim.len(), data, &mut log.sim)?
+                    parse(topics::SIM_MEASURED, log.sim.len(), data, &mut log.sim)
                 }
-                _ => {}
+                _ => Ok(()),
             }
-        }
+        })?;
         log.check()?;
         Ok(log)
     }
