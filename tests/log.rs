@@ -366,3 +366,132 @@ fn log_settings_are_built_and_validated_not_clamped() {
     let r = Logger::new(Cursor::new(Vec::new()), &config, &runner.view(), &run, bad);
     assert!(matches!(r, Err(headsteer::LogError::Settings(_))));
 }
+
+/// Collects what a tap is given: the channels and the messages, in order.
+#[derive(Default)]
+struct Collect {
+    log: std::sync::Arc<
+        std::sync::Mutex<(BTreeMap<u16, (String, String, Vec<u8>)>, Vec<(u16, u64, Vec<u8>)>)>,
+    >,
+}
+
+impl headsteer::log::Tap for Collect {
+    fn channel(
+        &mut self,
+        id: u16,
+        topic: &str,
+        schema_name: &str,
+        schema: &[u8],
+        _metadata: &BTreeMap<String, String>,
+    ) {
+        let mut l = self.log.lock().unwrap();
+        l.0.insert(id, (topic.to_string(), schema_name.to_string(), schema.to_vec()));
+    }
+
+    fn message(&mut self, id: u16, log_time_ns: u64, data: &[u8]) {
+        let mut l = self.log.lock().unwrap();
+        assert!(l.0.contains_key(&id), "message on channel {id} before the channel");
+        l.1.push((id, log_time_ns, data.to_vec()));
+    }
+}
+
+#[test]
+fn a_tap_gets_the_files_channels_and_bytes_and_a_tapped_file_is_unchanged() {
+    let c = commands(400);
+    let (plain, _, _) = record(&c, LogSettings::default());
+    let config = Config::builtin().unwrap();
+    let mut runner = Runner::new(Controller::new(config.clone()).unwrap(), Kinematic);
+    let run = RunInfo::new("test-turn", "yaw left", "kinematic");
+    let tap = Collect::default();
+    let seen = tap.log.clone();
+    let mut logger = Logger::tapped(
+        Some(Cursor::new(Vec::new())),
+        Box::new(tap),
+        &config,
+        &runner.view(),
+        &run,
+        LogSettings::default(),
+    )
+    .unwrap();
+    for cmd in &c {
+        let tick = runner.tick(cmd).unwrap();
+        logger.log_tick(&tick).unwrap();
+    }
+    let tapped = logger.finish().unwrap().into_inner();
+    assert!(tapped == plain, "a tap changed the file");
+
+    // Every message of the file, in file order, is what the tap got, byte for byte.
+    let (channels, got) = std::mem::take(&mut *seen.lock().unwrap());
+    let file: Vec<_> = mcap::MessageStream::new(&tapped)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .map(|m| {
+            let schema = m.channel.schema.as_ref().unwrap();
+            let (topic, name, data) = &channels[&m.channel.id];
+            assert_eq!((topic, name), (&m.channel.topic, &schema.name));
+            assert!(*data == schema.data.to_vec(), "schema of {topic}");
+            (m.channel.id, m.log_time, m.data.to_vec())
+        })
+        .collect();
+    assert!(file.len() > 1000, "{}", file.len());
+    assert_eq!(file.len(), got.len());
+    assert!(file == got, "the tap's messages differ from the file's");
+
+    // Without a file the tap gets the same messages.
+    let mut runner = Runner::new(Controller::new(config.clone()).unwrap(), Kinematic);
+    let tap = Collect::default();
+    let seen = tap.log.clone();
+    let mut logger = Logger::<Cursor<Vec<u8>>>::tapped(
+        None,
+        Box::new(tap),
+        &config,
+        &runner.view(),
+        &run,
+        LogSettings::default(),
+    )
+    .unwrap();
+    for cmd in &c {
+        logger.log_tick(&runner.tick(cmd).unwrap()).unwrap();
+    }
+    assert!(logger.finish().is_err(), "finish of a logger without a file");
+    let fileless = std::mem::take(&mut seen.lock().unwrap().1);
+    assert!(fileless == got, "a logger without a file tapped other messages");
+}
+
+#[test]
+fn props_are_cubes_of_every_scene_update_and_absent_without_props() {
+    let config = Config::builtin().unwrap();
+    let scene = headsteer::sim::scene_by_name("hidden-object").unwrap();
+    let props = headsteer::prop_boxes(&scene);
+    assert_eq!(props.len(), scene.props().len());
+    let mut runner = Runner::new(Controller::new(config.clone()).unwrap(), Kinematic);
+    let run = RunInfo::new("t", "props", "kinematic").props(props.clone());
+    let mut logger =
+        Logger::new(Cursor::new(Vec::new()), &config, &runner.view(), &run, LogSettings::default())
+            .unwrap();
+    for _ in 0..8 {
+        logger.log_tick(&runner.tick(&Command::ZERO).unwrap()).unwrap();
+    }
+    let bytes = logger.finish().unwrap().into_inner();
+    let updates = messages(&bytes, topics::SCENE);
+    assert_eq!(updates.len(), 3, "ticks 0, 4, 8");
+    for (_, u) in &updates {
+        let e = u["entities"].as_array().unwrap().iter().find(|e| e["id"] == "props").unwrap();
+        let cubes = e["cubes"].as_array().unwrap();
+        assert_eq!(cubes.len(), props.len());
+        for (cube, prop) in cubes.iter().zip(scene.props()) {
+            let p = &cube["pose"]["position"];
+            let t = prop.pose.translation.vector;
+            for (k, v) in [t.x, t.y, t.z].into_iter().enumerate() {
+                let got = p[["x", "y", "z"][k]].as_f64().unwrap();
+                assert!((got - v).abs() < 1e-6, "{}: {got} vs {v}", prop.name);
+            }
+            let size = cube["size"]["x"].as_f64().unwrap();
+            assert!((size - 2.0 * prop.half_extents.x).abs() < 1e-6);
+        }
+    }
+    let (plain, _, _) = record(&commands(8), LogSettings::default());
+    for (_, u) in messages(&plain, topics::SCENE) {
+        assert!(u["entities"].as_array().unwrap().iter().all(|e| e["id"] != "props"));
+    }
+}

@@ -760,3 +760,41 @@ where
     }
     ipc::send(sinks.state, *sample)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(x: f64, sequence: u64, t: u64) -> InputSample {
+        InputSample::new(&Command::new([x, 0.0, 0.0, 0.0, 0.0, 0.0]), sequence, t)
+    }
+
+    const MS: u64 = 1_000_000;
+
+    #[test]
+    fn the_source_that_moved_last_steers_and_zeros_never_take_over() {
+        let mut inputs = Inputs::new(GuardSettings::default());
+        assert_eq!(inputs.command(0).1, "none");
+        // The 3D mouse moves; the page then sends zeros: the mouse keeps the head.
+        assert!(inputs.offer(false, &sample(0.5, 1, 10 * MS), 10 * MS));
+        assert!(inputs.offer(true, &sample(0.0, 1, 11 * MS), 11 * MS));
+        let (c, who) = inputs.command(12 * MS);
+        assert_eq!((c.axes[0], who), (0.5, "iceoryx2"));
+        // The page moves: it takes the head.
+        assert!(inputs.offer(true, &sample(-0.25, 2, 20 * MS), 20 * MS));
+        let (c, who) = inputs.command(21 * MS);
+        assert_eq!((c.axes[0], who), (-0.25, "page"));
+        // The page goes stale: the mouse (still fresh) has it back.
+        assert!(inputs.offer(false, &sample(0.5, 2, 150 * MS), 150 * MS));
+        let (c, who) = inputs.command(160 * MS);
+        assert_eq!((c.axes[0], who), (0.5, "iceoryx2"));
+        // Both stale: the watchdog's zero.
+        let (c, who) = inputs.command(400 * MS);
+        assert_eq!((c, who), (Command::ZERO, "none"));
+        // Each source checks its own sequence numbers; refusals are counted together.
+        assert!(!inputs.offer(true, &sample(f64::NAN, 9, 401 * MS), 401 * MS));
+        assert!(!inputs.offer(false, &sample(3.0, 9, 401 * MS), 401 * MS));
+        let c = inputs.counters();
+        assert_eq!((c.accepted, c.refused_non_finite, c.refused_out_of_range), (4, 1, 1));
+    }
+}
