@@ -26,11 +26,14 @@ use controller::{
     Command, Config, Controller, ControllerError, Kinematic, Observer, Plant, Runner,
 };
 use runlog::{LogError, LogSettings, Logger, PropBox, RunInfo};
+use sim_rapier::CameraSnapshot;
 use sim_rapier::Scene;
 use simulation::{Camera, Simulation, SimulationError, SimulationSettings, scene_by_name};
+use simulation::{ImageSettings, RapierPlant};
 
 use crate::World;
 use crate::offload::Offload;
+use crate::web::camera::CameraWorker;
 use crate::web::{self, CockpitInfo, Health, LiveServer, PageMessage, PageServer, WebError};
 use crate::words::count;
 
@@ -283,6 +286,10 @@ pub struct LiveReport {
     pub messages_refused: u64,
     /// Most clients connected at once (viewers and pages).
     pub max_viewers: u64,
+    /// Head camera images published (Rapier world, with the server).
+    pub camera_images: u64,
+    /// Camera snapshots dropped because the worker was still rendering.
+    pub camera_dropped: u64,
 }
 
 impl fmt::Display for LiveReport {
@@ -463,10 +470,30 @@ impl Inputs {
 struct Servers {
     foxglove: LiveServer,
     page: Option<PageServer>,
+    /// The head camera's worker and its link (the Rapier world).
+    camera: Option<(CameraWorker, String)>,
     max_viewers: u64,
 }
 
-fn live_loop<P: Plant>(
+/// A world a live run drives: the Rapier world also has a head camera to look through.
+pub trait LivePlant: Plant {
+    /// The colliders a camera on `link` sees now, if this world has any.
+    fn camera_snapshot(&self, link: &str) -> Option<CameraSnapshot>;
+}
+
+impl LivePlant for Kinematic {
+    fn camera_snapshot(&self, _link: &str) -> Option<CameraSnapshot> {
+        None
+    }
+}
+
+impl LivePlant for RapierPlant {
+    fn camera_snapshot(&self, link: &str) -> Option<CameraSnapshot> {
+        self.world().camera_snapshot(link).ok()
+    }
+}
+
+fn live_loop<P: LivePlant>(
     mut runner: Runner<P>,
     settings: &LiveSettings,
     props: &[PropBox],
@@ -517,7 +544,18 @@ where
                 }
                 None => None,
             };
-            Some(Servers { foxglove, page, max_viewers: 0 })
+            let link =
+                camera.frame.clone().unwrap_or(config.robot.config.frames.head_camera.clone());
+            let camera = match runner.plant().camera_snapshot(&link) {
+                Some(_) => {
+                    let settings = ImageSettings::default().camera_settings(camera)?;
+                    let worker =
+                        CameraWorker::start(&foxglove, settings, format!("{link}_optical"))?;
+                    Some((worker, link))
+                }
+                None => None,
+            };
+            Some(Servers { foxglove, page, camera, max_viewers: 0 })
         }
         None => None,
     };
@@ -607,20 +645,25 @@ where
         }
         None => (None, 0),
     };
-    let (clients_refused, messages_refused, max_viewers) = match servers {
-        Some(s) => {
-            let c = s.foxglove.counters();
-            let counts = (
-                c.refused_clients.load(std::sync::atomic::Ordering::Relaxed),
-                c.refused_messages.load(std::sync::atomic::Ordering::Relaxed),
-                s.max_viewers,
-            );
-            drop(s.page);
-            s.foxglove.stop();
-            counts
-        }
-        None => (0, 0, 0),
-    };
+    let (clients_refused, messages_refused, max_viewers, camera_images, camera_dropped) =
+        match servers {
+            Some(s) => {
+                let c = s.foxglove.counters();
+                let (images, dropped) = s.camera.as_ref().map_or((0, 0), |(w, _)| w.counts());
+                let counts = (
+                    c.refused_clients.load(std::sync::atomic::Ordering::Relaxed),
+                    c.refused_messages.load(std::sync::atomic::Ordering::Relaxed),
+                    s.max_viewers,
+                    images,
+                    dropped,
+                );
+                drop(s.camera);
+                drop(s.page);
+                s.foxglove.stop();
+                counts
+            }
+            None => (0, 0, 0, 0, 0),
+        };
     if let Some(e) = failure {
         return Err(e);
     }
@@ -653,6 +696,8 @@ where
         clients_refused,
         messages_refused,
         max_viewers,
+        camera_images,
+        camera_dropped,
     })
 }
 
@@ -676,9 +721,11 @@ struct LiveSinks<'a> {
 
 /// `/live/health` every this many ticks (20 Hz at 5 ms).
 const HEALTH_PERIOD: u64 = 10;
+/// A head camera snapshot every this many ticks (10 Hz at 5 ms; rendered on a worker).
+const IMAGE_PERIOD: u64 = 20;
 
 /// One tick of the live loop: input, the loop's tick, the log's queue, the state.
-fn live_tick<P: Plant>(
+fn live_tick<P: LivePlant>(
     runner: &mut Runner<P>,
     inputs: &mut Inputs,
     input: &ipc::InputSubscriber,
@@ -736,6 +783,13 @@ where
     counters.worst_lateness_ns = stats.worst_lateness_ns;
     counters.missed_deadlines = stats.missed;
     sample.counters = counters;
+    if let Some(servers) = &sinks.servers
+        && let Some((worker, link)) = &servers.camera
+        && tick.is_multiple_of(IMAGE_PERIOD)
+        && let Some(snapshot) = runner.plant().camera_snapshot(link)
+    {
+        worker.offer(snapshot);
+    }
     if let Some(servers) = sinks.servers
         && tick.is_multiple_of(HEALTH_PERIOD)
     {

@@ -8,6 +8,7 @@
 //! refused and counted; view-only clients (Foxglove) need no token. Both servers listen on
 //! 127.0.0.1 unless another address is asked for. `docs/live.md` documents it.
 
+pub mod camera;
 pub mod cockpit;
 pub mod page;
 pub mod server;

@@ -513,6 +513,23 @@ pub struct RawImageMsg {
     pub data: String,
 }
 
+impl RawImageMsg {
+    /// The message of `image`, stamped `ts`.
+    pub fn of(image: &controller::CameraImage, ts: Time) -> RawImageMsg {
+        let mut data = String::new();
+        base64_into(&image.rgb, &mut data);
+        RawImageMsg {
+            timestamp: ts,
+            frame_id: image.frame.clone(),
+            width: image.width,
+            height: image.height,
+            encoding: "rgb8".into(),
+            step: 3 * image.width,
+            data,
+        }
+    }
+}
+
 /// `foxglove.CameraCalibration` of a distortion-free pinhole.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CameraCalibrationMsg {

@@ -13,7 +13,7 @@ use zmp_preview::FootPose;
 use crate::msg::{
     CameraCalibrationMsg, Color, ControllerStateMsg, Duration, Entity, FootstepMsg, FootstepsMsg,
     FrameTransform, FrameTransforms, FxPose, InputMsg, Level, Line, LogMsg, Primitive, Q4,
-    RawImageMsg, SceneUpdate, SimMeasuredMsg, StringMsg, Time, V3, base64_into, nanos, phase_name,
+    RawImageMsg, SceneUpdate, SimMeasuredMsg, StringMsg, Time, V3, nanos, phase_name,
 };
 use crate::{
     FORMAT, LogError, LogSettings, META_NAME, PropBox, RunInfo, WORLD_FRAME, schema, topics,
@@ -505,17 +505,7 @@ impl<W: Write + Seek> Logger<W> {
             }
         };
         let ts = Time::from_nanos(t);
-        let mut data = String::new();
-        base64_into(&img.rgb, &mut data);
-        let msg = RawImageMsg {
-            timestamp: ts,
-            frame_id: img.frame.clone(),
-            width: img.width,
-            height: img.height,
-            encoding: "rgb8".into(),
-            step: 3 * img.width,
-            data,
-        };
+        let msg = RawImageMsg::of(img, ts);
         self.sink.put(image, t, &msg)?;
         self.sink.put(calibration, t, &CameraCalibrationMsg::of(img, ts))
     }

@@ -59,6 +59,6 @@ pub use error::SimError;
 pub use measurement::{Fall, FallReason, FootContact, Measurement};
 pub use scene::{Prop, PropKind, Scene, SceneBuilder};
 pub use settings::{GainRule, Gains, SimSettings, SimSettingsBuilder};
-pub use world::{Urdf, World, look_at};
+pub use world::{CameraSnapshot, Urdf, World, look_at};
 /// The feet of [`Measurement::feet`], the project's one foot type.
 pub use zmp_preview::Foot;

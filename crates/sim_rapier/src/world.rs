@@ -19,6 +19,126 @@ use crate::robot::{self, JointHandle, RobotDesc, RobotHandles, TAG_GROUND, TAG_L
 use crate::scene::Scene;
 use crate::settings::{Gains, SimSettings};
 
+/// How a collider is coloured in the camera image.
+#[derive(Debug, Clone, Copy)]
+enum Paint {
+    /// The ground's 1 m checkerboard.
+    Ground,
+    /// One colour.
+    Solid(camera::Rgb),
+}
+
+/// One collider of a [`CameraSnapshot`].
+#[derive(Clone)]
+struct SnapCollider {
+    shape: rapier3d::geometry::SharedShape,
+    pose: rapier3d::math::Pose,
+    aabb: rapier3d::geometry::Aabb,
+    paint: Paint,
+}
+
+/// What a camera on a link sees, frozen at one instant ([`World::camera_snapshot`]): renders
+/// the same image as [`World::render_link`] at that instant, on any thread.
+#[derive(Clone)]
+pub struct CameraSnapshot {
+    colliders: Vec<SnapCollider>,
+    camera: Isometry3<f64>,
+    time: f64,
+}
+
+impl std::fmt::Debug for CameraSnapshot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CameraSnapshot")
+            .field("colliders", &self.colliders.len())
+            .field("time", &self.time)
+            .finish_non_exhaustive()
+    }
+}
+
+impl CameraSnapshot {
+    /// Simulated time of the snapshot, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The camera's pose (x forward, y left, z up).
+    pub fn camera(&self) -> &Isometry3<f64> {
+        &self.camera
+    }
+
+    /// Renders the view into `image`: each ray against every collider whose box it crosses
+    /// (a few dozen colliders: no acceleration structure needed).
+    pub fn render(&self, settings: &CameraSettings, image: &mut Image) -> Result<(), SimError> {
+        use rapier3d::parry::query::RayCast;
+        trace(&self.camera, settings, image, |ray, range| {
+            let mut best: Option<(f32, Vector, Paint)> = None;
+            for c in &self.colliders {
+                let limit = best.map_or(range, |b| b.0);
+                if c.aabb.cast_local_ray(ray, limit, true).is_none() {
+                    continue;
+                }
+                if let Some(hit) = c.shape.cast_ray_and_get_normal(&c.pose, ray, limit, true)
+                    && best.is_none_or(|b| hit.time_of_impact < b.0)
+                {
+                    best = Some((hit.time_of_impact, hit.normal, c.paint));
+                }
+            }
+            best
+        })
+    }
+}
+
+/// Fills `image` with the view of a pinhole camera at `camera` (x forward, y left, z up):
+/// one ray a pixel, in row order; `cast` gives the nearest hit within a range (time of
+/// impact, world normal, paint).
+fn trace(
+    camera: &Isometry3<f64>,
+    settings: &CameraSettings,
+    image: &mut Image,
+    mut cast: impl FnMut(&Ray, f32) -> Option<(f32, Vector, Paint)>,
+) -> Result<(), SimError> {
+    settings.validate()?;
+    let t = camera.translation.vector;
+    let r = camera.rotation.coords;
+    if !t.iter().chain(r.iter()).all(|v| v.is_finite()) {
+        return Err(SimError::NonFinite("camera pose".into()));
+    }
+    image.resize(settings.width, settings.height);
+    let (fx, fy, cx, cy) = settings.intrinsics();
+    let rot = camera.rotation.to_rotation_matrix();
+    let origin = to_vec(&t);
+    let range = settings.range as f32;
+    let w = settings.width as usize;
+    for v in 0..settings.height as usize {
+        // Optical y (down) is the camera's −z; optical x (right) its −y.
+        let b = -((v as f64 + 0.5 - cy) / fy);
+        for u in 0..w {
+            let a = -((u as f64 + 0.5 - cx) / fx);
+            let dir = (rot * Vector3::new(1.0, a, b)).normalize();
+            let ray = Ray::new(origin, to_vec(&dir));
+            let k = v * w + u;
+            let (colour, depth) = match cast(&ray, range) {
+                Some((toi, normal, paint)) => {
+                    let base = match paint {
+                        Paint::Solid(c) => c,
+                        Paint::Ground => {
+                            let p = t + dir * f64::from(toi);
+                            let parity = (p.x.floor() as i64 + p.y.floor() as i64).rem_euclid(2);
+                            camera::GROUND[parity as usize]
+                        }
+                    };
+                    let n = to_na(normal);
+                    (camera::shade(base, [n.x, n.y, n.z]), toi)
+                }
+                None => (camera::SKY, f32::INFINITY),
+            };
+            image.rgb[3 * k..3 * k + 3].copy_from_slice(&colour);
+            image.depth[k] = depth;
+        }
+    }
+    Ok(())
+}
+
 /// Where the robot's URDF comes from.
 #[derive(Debug, Clone, Copy)]
 pub enum Urdf<'a> {
@@ -442,60 +562,60 @@ impl World {
         exclude: Option<rapier3d::dynamics::RigidBodyHandle>,
         image: &mut Image,
     ) -> Result<(), SimError> {
-        settings.validate()?;
-        let t = camera.translation.vector;
-        let r = camera.rotation.coords;
-        if !t.iter().chain(r.iter()).all(|v| v.is_finite()) {
-            return Err(SimError::NonFinite("camera pose".into()));
-        }
-        image.resize(settings.width, settings.height);
         let mut filter = QueryFilter::default();
         if let Some(b) = exclude {
             filter = filter.exclude_rigid_body(b);
         }
         let query = self.physics.query_pipeline_with_filter(filter);
-        let (fx, fy, cx, cy) = settings.intrinsics();
-        let rot = camera.rotation.to_rotation_matrix();
-        let origin = to_vec(&t);
-        let range = settings.range as f32;
-        let w = settings.width as usize;
-        for v in 0..settings.height as usize {
-            // Optical y (down) is the camera's −z; optical x (right) its −y.
-            let b = -((v as f64 + 0.5 - cy) / fy);
-            for u in 0..w {
-                let a = -((u as f64 + 0.5 - cx) / fx);
-                let dir = (rot * Vector3::new(1.0, a, b)).normalize();
-                let ray = Ray::new(origin, to_vec(&dir));
-                let k = v * w + u;
-                let (colour, depth) = match query.cast_ray_and_get_normal(&ray, range, true) {
-                    Some((h, hit)) => {
-                        let n = to_na(hit.normal);
-                        let base = self.base_colour(h, &(t + dir * f64::from(hit.time_of_impact)));
-                        (camera::shade(base, [n.x, n.y, n.z]), hit.time_of_impact)
-                    }
-                    None => (camera::SKY, f32::INFINITY),
-                };
-                image.rgb[3 * k..3 * k + 3].copy_from_slice(&colour);
-                image.depth[k] = depth;
-            }
-        }
-        Ok(())
+        trace(camera, settings, image, |ray, range| {
+            query.cast_ray_and_get_normal(ray, range, true).map(|(h, hit)| {
+                let tag = self.physics.colliders.get(h).map_or(0, |c| c.user_data);
+                (hit.time_of_impact, hit.normal, self.paint(tag))
+            })
+        })
     }
 
-    /// The unlit colour of collider `h` at world point `p`.
-    fn base_colour(&self, h: ColliderHandle, p: &Vector3<f64>) -> camera::Rgb {
-        let tag = self.physics.colliders.get(h).map_or(0, |c| c.user_data);
+    /// How a collider tagged `tag` is coloured.
+    fn paint(&self, tag: u128) -> Paint {
         match tag & TAG_MASK {
-            TAG_GROUND => {
-                let parity = (p.x.floor() as i64 + p.y.floor() as i64).rem_euclid(2);
-                camera::GROUND[parity as usize]
-            }
+            TAG_GROUND => Paint::Ground,
             TAG_PROP => {
                 let i = (tag & !TAG_MASK) as usize;
-                self.scene.props().get(i).map_or(camera::ROBOT, |pr| camera::prop_colour(pr.kind))
+                Paint::Solid(
+                    self.scene
+                        .props()
+                        .get(i)
+                        .map_or(camera::ROBOT, |pr| camera::prop_colour(pr.kind)),
+                )
             }
-            _ => camera::ROBOT,
+            _ => Paint::Solid(camera::ROBOT),
         }
+    }
+
+    /// The colliders a camera on link `link` sees, frozen now (the link's own body left out,
+    /// as [`World::render_link`]): a [`CameraSnapshot`] renders on another thread while the
+    /// world steps on. Cheap: the shapes are shared, not copied.
+    pub fn camera_snapshot(&self, link: &str) -> Result<CameraSnapshot, SimError> {
+        let i = self
+            .desc
+            .link_names
+            .iter()
+            .position(|l| l == link)
+            .ok_or_else(|| SimError::UnknownLink(link.into()))?;
+        let own = self.robot.bodies[self.desc.link_body[i]];
+        let colliders = self
+            .physics
+            .colliders
+            .iter()
+            .filter(|(_, c)| c.parent() != Some(own))
+            .map(|(_, c)| SnapCollider {
+                shape: c.shared_shape().clone(),
+                pose: *c.position(),
+                aabb: c.compute_aabb(),
+                paint: self.paint(c.user_data),
+            })
+            .collect();
+        Ok(CameraSnapshot { colliders, camera: self.link_pose(link)?, time: self.time() })
     }
 
     /// The motors' targets and gains for the next control period, and which joint limits

@@ -192,3 +192,43 @@ fn k_matches_the_fields_of_view() {
     assert!(((60.0 / k[4]).atan().to_degrees() - 22.5).abs() < 1e-9);
     assert_eq!((k[2], k[5], k[8]), (80.0, 60.0, 1.0));
 }
+
+#[test]
+fn a_snapshot_renders_what_the_world_renders_on_another_thread() {
+    // Two methods: Rapier's query pipeline (World::render_link) and one ray against every
+    // collider's box and shape (CameraSnapshot::render). The same picture, pixel for pixel,
+    // looking at the screen and at the hidden object from the side.
+    let mut w = world(SimSettings::default(), &Scene::hidden_object());
+    let s = CameraSettings::default();
+    let snapshot = w.camera_snapshot("head_camera").unwrap();
+    let (mut direct, mut snap) = (Image::new(), Image::new());
+    w.render_link("head_camera", &s, &mut direct).unwrap();
+    let settings = s.clone();
+    let moved = std::thread::spawn(move || {
+        snapshot.render(&settings, &mut snap).unwrap();
+        snap
+    })
+    .join()
+    .unwrap();
+    let differ = direct.rgb.chunks(3).zip(moved.rgb.chunks(3)).filter(|(a, b)| a != b).count();
+    assert_eq!(differ, 0, "{differ} pixels differ");
+    for (a, b) in direct.depth.iter().zip(&moved.depth) {
+        assert!(a == b || (a - b).abs() < 1e-5, "{a} vs {b}");
+    }
+    // The snapshot is frozen: the world steps on (the robot shifts its weight), the old
+    // snapshot's camera stays where it was, and a new one renders the new view as the world
+    // does.
+    let old = *w.camera_snapshot("head_camera").unwrap().camera();
+    let q0 = w.measurement().q.clone();
+    for k in 0..200 {
+        let command = common::shift_and_lift(&w, &q0, k as f64 * 0.005, 0.1, 0.0);
+        w.step(&command).unwrap();
+    }
+    let later = w.camera_snapshot("head_camera").unwrap();
+    assert!((later.camera().translation.vector - old.translation.vector).norm() > 1e-3);
+    let (mut direct, mut snap) = (Image::new(), Image::new());
+    w.render_link("head_camera", &s, &mut direct).unwrap();
+    later.render(&s, &mut snap).unwrap();
+    assert_eq!(direct.rgb, snap.rgb);
+    assert!(w.camera_snapshot("no_such_link").is_err());
+}
