@@ -147,6 +147,9 @@ fn with_headers(mut r: Response, content_type: &str) -> Response {
         // The URL holds the token: never sent on to anyone.
         ("Referrer-Policy", "no-referrer"),
         ("X-Frame-Options", "DENY"),
+        // One request a connection: Chromium reusing a kept-alive connection that tiny_http
+        // was closing lost a module now and then (measured: 1 page load in 3).
+        ("Connection", "close"),
     ];
     for (k, v) in headers {
         if let Ok(h) = tiny_http::Header::from_bytes(k.as_bytes(), v.as_bytes()) {
