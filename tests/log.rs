@@ -367,12 +367,13 @@ fn log_settings_are_built_and_validated_not_clamped() {
     assert!(matches!(r, Err(headsteer::LogError::Settings(_))));
 }
 
-/// Collects what a tap is given: the channels and the messages, in order.
+/// What a tap was given: channels (topic, schema name, schema) and messages, in order.
+type Tapped = (BTreeMap<u16, (String, String, Vec<u8>)>, Vec<(u16, u64, Vec<u8>)>);
+
+/// Collects what a tap is given.
 #[derive(Default)]
 struct Collect {
-    log: std::sync::Arc<
-        std::sync::Mutex<(BTreeMap<u16, (String, String, Vec<u8>)>, Vec<(u16, u64, Vec<u8>)>)>,
-    >,
+    log: std::sync::Arc<std::sync::Mutex<Tapped>>,
 }
 
 impl headsteer::log::Tap for Collect {
