@@ -89,6 +89,10 @@ enum Cmd {
         /// The world the controller drives.
         #[arg(long, value_enum, default_value = "rapier")]
         world: World,
+        /// Also record the head camera's image into the logs (Rapier world; `headsteer view`
+        /// or Foxglove shows it).
+        #[arg(long)]
+        camera: bool,
     },
     /// Seeded random steering sessions in the Rapier world, counting falls.
     Soak {
@@ -319,7 +323,12 @@ fn table(rows: &[Summary]) {
     }
 }
 
-fn demo(out: &Path, world: World) -> CliResult<()> {
+fn demo(out: &Path, world: World, camera: bool) -> CliResult<()> {
+    if camera && world == World::Kinematic {
+        return Err(
+            "--camera needs the rapier world (the kinematic world has nothing to see)".into()
+        );
+    }
     let name = match world {
         World::Kinematic => "kinematic world",
         World::Rapier => "Rapier world",
@@ -351,8 +360,10 @@ fn demo(out: &Path, world: World) -> CliResult<()> {
                 let (bars, done) = (&bars, &done);
                 scope.spawn(move || {
                     let in_terminal = !bar.is_hidden();
-                    let result = run_one(config, &scenario, Some(&log), world, None, bar, &mut [])
-                        .map_err(|e| e.to_string());
+                    let camera = camera.then(ImageSettings::default);
+                    let result =
+                        run_one(config, &scenario, Some(&log), world, camera, bar, &mut [])
+                            .map_err(|e| e.to_string());
                     let n = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
                     let line = match &result {
                         Ok(s) => format!(
@@ -712,8 +723,8 @@ fn run_mouse(
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result: CliResult<()> = match cli.command {
-        None => demo(Path::new("out"), World::Rapier),
-        Some(Cmd::Demo { out, world }) => demo(&out, world),
+        None => demo(Path::new("out"), World::Rapier, false),
+        Some(Cmd::Demo { out, world, camera }) => demo(&out, world, camera),
         Some(Cmd::Soak { sessions, duration, seed, threads, no_pushes, paper_steps, robot }) => {
             load_config(&robot).and_then(|mut c| {
                 if paper_steps {

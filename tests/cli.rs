@@ -281,3 +281,38 @@ fn soak_reports_its_sessions() {
     }
     assert!(text.contains("0 recoveries"), "{text}");
 }
+
+#[test]
+fn view_and_live_servers_report_bad_input_in_one_line() {
+    let dir = std::env::temp_dir().join(format!("headsteer-cli-view-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // A missing log and a file that is not MCAP: one line naming the file, exit 1.
+    let missing = dir.join("missing.mcap");
+    let (code, err) = failure(&["view", missing.to_str().unwrap()]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("missing.mcap"), "{err}");
+    let junk = dir.join("junk.mcap");
+    std::fs::write(&junk, b"not a log").unwrap();
+    let (code, err) = failure(&["view", junk.to_str().unwrap()]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("junk.mcap") && err.contains("MCAP"), "{err}");
+    // A port that is taken: the server says which one and where, exit 1, before any tick.
+    let taken = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = taken.local_addr().unwrap().to_string();
+    let prefix = format!("hs-cli-port-{}", std::process::id());
+    for (flag, what) in
+        [("--web", "cockpit page server"), ("--foxglove", "Foxglove WebSocket server")]
+    {
+        let mut args = vec!["live", "--duration", "0.1", "--prefix", &prefix];
+        let other = if flag == "--web" { "--foxglove" } else { "--web" };
+        args.extend([flag, addr.as_str(), other, "127.0.0.1:0"]);
+        let (code, err) = failure(&args);
+        assert_eq!(code, Some(1), "{err}");
+        assert!(err.contains(what) && err.contains(&addr), "{err}");
+    }
+    // A scene without the Rapier world is a settings error.
+    let (code, err) = failure(&["live", "--scene", "hidden-object", "--no-foxglove"]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("rapier"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

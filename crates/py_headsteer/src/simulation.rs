@@ -9,7 +9,8 @@ use pyo3::types::{PyDict, PyList};
 use runlog::{LogError, Logger, RunInfo};
 use sim_rapier::{FallReason, SimError};
 use simulation::{
-    Simulation as RsSimulation, SimulationError, SimulationSettings, Trajectory, scene_by_name,
+    ImageSettings, Simulation as RsSimulation, SimulationError, SimulationSettings, Trajectory,
+    scene_by_name,
 };
 
 use crate::controller::{event_dict, load_config, phase_code, phase_names};
@@ -232,17 +233,20 @@ impl Simulation {
 #[pymethods]
 impl Simulation {
     #[new]
-    #[pyo3(signature = (model = None, config = None, scene = None))]
+    #[pyo3(signature = (model = None, config = None, scene = None, camera = false))]
     fn new(
         py: Python<'_>,
         model: Option<&str>,
         config: Option<&str>,
         scene: Option<&str>,
+        camera: bool,
     ) -> PyResult<Simulation> {
         let name = scene.unwrap_or("empty").to_string();
         let the_scene = scene_by_name(&name).map_err(sim_error)?;
         let config = load_config(model, config)?;
-        let settings = SimulationSettings::for_config(&config).map_err(sim_error)?;
+        let mut settings = SimulationSettings::for_config(&config).map_err(sim_error)?;
+        // The head camera's image in every observation and so in logs (10 Hz of sim time).
+        settings.image = camera.then(ImageSettings::default);
         // Building the multibody and settling the contacts takes a moment.
         let inner =
             py.detach(|| RsSimulation::new(config, settings, &the_scene)).map_err(sim_error)?;
@@ -289,6 +293,32 @@ impl Simulation {
     #[getter]
     fn total_mass(&self) -> f64 {
         self.inner.world().total_mass()
+    }
+
+    /// What the head camera sees now: a ``(height, width, 3)`` uint8 RGB array, rendered by
+    /// one ray cast a pixel against the world's colliders (the config's fields of view; the
+    /// head itself not drawn). Deterministic: the same state gives the same image.
+    #[pyo3(signature = (width = 160, height = 120))]
+    fn camera_image<'py>(
+        &self,
+        py: Python<'py>,
+        width: u32,
+        height: u32,
+    ) -> PyResult<Bound<'py, PyArray3<u8>>> {
+        let config = self.inner.controller().config();
+        let camera = SimulationSettings::for_config(config).map_err(sim_error)?.camera;
+        let frame = camera.frame.clone().unwrap_or(config.robot.config.frames.head_camera.clone());
+        let settings = ImageSettings { width, height, period: 1 }
+            .camera_settings(&camera)
+            .map_err(sim_error)?;
+        let world = self.inner.world();
+        let mut image = sim_rapier::Image::new();
+        py.detach(|| world.render_link(&frame, &settings, &mut image))
+            .map_err(|e| sim_error(e.into()))?;
+        let (w, h) = (width as usize, height as usize);
+        let array = Array3::from_shape_vec((h, w, 3), image.rgb)
+            .map_err(|e| errors::config_message(&e.to_string()))?;
+        Ok(PyArray3::from_owned_array(py, array))
     }
 
     /// The first fall the world detected, ``(time s, reason)``, or ``None``. A fall stays.

@@ -281,3 +281,56 @@ def test_run_releases_the_gil(no_forced_switches):
     sim = hs.Simulation()
     cmds = np.zeros((100, 6))
     assert any(runs_alongside(lambda: sim.run(cmds)) for _ in range(3))
+
+
+def magenta(img):
+    """Pixels of the object's colour (230, 40, 200), flat-shaded: red and blue high, green low."""
+    r, g, b = (img[..., k].astype(int) for k in range(3))
+    return (r > 2 * g + 40) & (b > 2 * g + 30)
+
+
+def test_the_head_camera_image_agrees_with_the_visibility_check(tmp_path):
+    # Two methods: the world's visibility test of the object (frustum and occluders, on its
+    # corners) and the ray-cast image. Under the table the object is hidden at the start and
+    # shows once the body is lowered: the image has its colour exactly then.
+    cmds = hs.scenario("look-under-table")
+    probe = hs.Simulation(scene="look-under-table")
+    seen = probe.run(cmds)["object_visible"]
+    first = int(np.argmax(seen))
+    assert not seen[0] and seen[first]
+
+    sim = hs.Simulation(scene="look-under-table")
+    start = sim.camera_image()
+    assert start.shape == (120, 160, 3) and start.dtype == np.uint8
+    assert magenta(start).sum() == 0
+    assert np.array_equal(start, sim.camera_image())  # deterministic
+    # Sky (blue above red) at the top row; the table in front (brown: red above blue) at the
+    # bottom row.
+    assert (start[0, :, 2] > start[0, :, 0]).all()
+    assert (start[-1, :, 0] > start[-1, :, 2]).all()
+    sim.run(cmds[: first + 40])
+    later = sim.camera_image(320, 240)
+    assert later.shape == (240, 320, 3)
+    assert magenta(later).sum() > 20, magenta(later).sum()
+    with pytest.raises(hs.ConfigError):
+        sim.camera_image(0, 120)
+
+
+def test_a_camera_simulation_logs_the_head_camera(tmp_path):
+    import mcap.reader
+
+    path = tmp_path / "camera.mcap"
+    sim = hs.Simulation(scene="hidden-object", camera=True)
+    plain = hs.Simulation(scene="hidden-object")
+    cmds = np.zeros((60, 6))
+    same(sim.run(cmds, log=str(path)), plain.run(cmds))  # images change no physics
+    with open(path, "rb") as f:
+        images = [
+            (m.log_time, len(m.data))
+            for _, ch, m in mcap.reader.make_reader(f).iter_messages()
+            if ch.topic == "/camera/head/image"
+        ]
+    # 10 Hz of sim time over 0.3 s: ticks 0, 20, 40, 60.
+    assert [t for t, _ in images] == [0, 100_000_000, 200_000_000, 300_000_000]
+    # Each holds 160 x 120 x 3 bytes in base64 (4/3 of it), in JSON.
+    assert all(n > 160 * 120 * 4 for _, n in images)

@@ -320,8 +320,14 @@ class Simulation:
     """
 
     def __init__(
-        self, model: str | None = None, config: str | None = None, scene: str | None = None
-    ) -> None: ...
+        self,
+        model: str | None = None,
+        config: str | None = None,
+        scene: str | None = None,
+        camera: bool = False,
+    ) -> None:
+        """``camera``: render the head camera's image (160 x 120, 10 Hz of sim time) into
+        every observation, so ``run(log=...)`` records ``/camera/head/image``."""
     @property
     def joint_names(self) -> list[str]: ...
     @property
@@ -343,6 +349,8 @@ class Simulation:
     @property
     def fall(self) -> tuple[float, str] | None:
         """The first fall detected: (time s, reason), or None."""
+    def camera_image(self, width: int = 160, height: int = 120) -> npt.NDArray[np.uint8]:
+        """What the head camera sees now: (height, width, 3) RGB, by ray casts; releases the GIL."""
     def run(self, commands: ArrayIn, log: str | None = None, name: str = "python") -> SimRun:
         """A (T, 6) array of commands, one per 5 ms tick, continuing from the last call;
         optionally recorded to an MCAP file (with ``sim`` measurements); releases the GIL."""
