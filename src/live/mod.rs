@@ -742,7 +742,10 @@ where
     if let Some(servers) = &sinks.servers {
         servers.foxglove.drain(|m| {
             if let PageMessage::Input(s) = m {
-                refused |= !inputs.offer(true, &s, start.now_ns);
+                // Stamped on arrival by this process's clock: one that arrived after this
+                // tick began is not "from the future".
+                let now = start.now_ns.max(s.timestamp_ns);
+                refused |= !inputs.offer(true, &s, now);
             }
         });
     }
