@@ -6,16 +6,13 @@ Also checks that the ctypes payloads have the layout of src/live/payload.rs (the
 tests the same numbers in tests/live_layout.rs).
 
 The binary is `$HEADSTEER_BIN` if set, else `<target>/debug/headsteer` as `cargo test
---workspace --locked` builds it (`./scripts/test` runs that just before pytest, so the build
-here is a no-op; `cargo build --bin headsteer` would select other dependency features and
-rebuild half the tree).
+--workspace --locked` builds it (`headsteer_live.headsteer_bin`, shared with the other live
+tests).
 """
 
 import ctypes
 import json
 import math
-import os
-import shutil
 import subprocess
 import sys
 import time
@@ -25,24 +22,9 @@ import iceoryx2 as iox2
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "examples"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 import live_publisher as lp  # noqa: E402
-
-
-def headsteer_bin():
-    if os.environ.get("HEADSTEER_BIN"):
-        return os.environ["HEADSTEER_BIN"]
-    cargo = shutil.which("cargo")
-    assert cargo, "no $HEADSTEER_BIN and no cargo"
-    # The same selection as the README's test command, so the binary is fresh and nothing
-    # is rebuilt with other features.
-    subprocess.run(
-        [cargo, "test", "--workspace", "--locked", "--no-run", "--quiet",
-         "--manifest-path", str(ROOT / "Cargo.toml")],
-        check=True,
-        stdout=subprocess.DEVNULL,
-    )
-    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
-    return str(target / "debug" / "headsteer")
+from headsteer_live import headsteer_bin, unique_prefix  # noqa: E402
 
 
 def test_payload_layout_matches_rust():
@@ -67,7 +49,7 @@ def yaw(s):
 
 def test_the_example_steers_a_running_live(tmp_path):
     exe = headsteer_bin()
-    prefix = f"hs-pytest-{os.getpid()}"
+    prefix = unique_prefix()
     log = tmp_path / "live.mcap"
     live = subprocess.Popen(
         [exe, "live", "--prefix", prefix, "--duration", "10", "--json", "--no-foxglove", "--log", str(log)],
