@@ -13,7 +13,7 @@ A Python Foxglove client (tests/python/foxglove_client.py, in a thread of its ow
 sync API owns the main thread's event loop) watches `/controller/state` in sim time beside the
 page, to tell when the head stops after the page's input does.
 
-Screenshots: docs/figures/cockpit_*.png (another folder: $HEADSTEER_COCKPIT_FIGURES).
+Screenshots: target/cockpit-figures/cockpit_*.png ($HEADSTEER_COCKPIT_FIGURES=docs/figures refreshes the README's).
 """
 
 from __future__ import annotations
@@ -54,7 +54,9 @@ STILL_M = 0.001  # the head "does not move": within 1 mm over a second
 STEP_WITHIN_S = 20.0  # holding forward makes the robot step within this
 LOAD_TIMEOUT_S = 30  # the page and its modules, from the page server
 TARGET_RGB = (230, 40, 200)  # the hidden object's colour (the "object" prop of hidden-object)
-FIGURES = Path(os.environ.get("HEADSTEER_COCKPIT_FIGURES", ROOT / "docs" / "figures"))
+# Screenshots: into target/ unless asked for elsewhere (the README's are refreshed with
+# HEADSTEER_COCKPIT_FIGURES=docs/figures), so a test run changes no tracked file.
+FIGURES = Path(os.environ.get("HEADSTEER_COCKPIT_FIGURES", ROOT / "target" / "cockpit-figures"))
 # Overlays the pixel checks look through (the GL canvas is under them).
 HIDE_OVERLAYS = "#hud, #main-caption, .caption { visibility: hidden !important; }"
 
@@ -370,12 +372,12 @@ def test_releasing_w_stops_the_head(browser):
         try:
             x0 = watcher.latest()["head"]["position"]["x"]
             c.page.keyboard.down("KeyW")
-            c.page.wait_for_timeout(300)  # short: the head stays inside the safe circle
+            c.page.wait_for_timeout(150)  # short: the head stays inside the safe circle
             c.page.keyboard.up("KeyW")
             t_release = watcher.latest()["time"]
             settled = states_after(watcher, t_release)
             states = watcher.states()
-            assert max(s["head"]["position"]["x"] for s in states) > x0 + 0.005, "no push"
+            assert max(s["head"]["position"]["x"] for s in states) > x0 + 0.003, "no push"
             assert all(s["steps"] == 0 for s in states), "a step started"
             assert not c.errors, c.errors
             assert_still(settled, t_release, what="W was released")
@@ -488,13 +490,16 @@ def test_closing_the_page_stops_the_head_and_the_robot_stands(browser):
         watcher = Watcher(run.ws_url)
         try:
             x0 = watcher.latest()["head"]["position"]["x"]
+            # Briefly: the head must stay inside the safe circle, or the robot steps (and the
+            # step, not the page, moves the head on).
             c.page.keyboard.down("KeyW")
-            c.page.wait_for_timeout(300)
+            c.page.wait_for_timeout(150)
             errors = list(c.errors)
             c.close()  # W still held: the page's last message said x = 1
             t_close = watcher.latest()["time"]
             settled = states_after(watcher, t_close)
-            assert max(s["head"]["position"]["x"] for s in watcher.states()) > x0 + 0.005
+            assert max(s["head"]["position"]["x"] for s in watcher.states()) > x0 + 0.003
+            assert all(s["phase"] == "steering" for s in settled), "a step was triggered"
             health = watcher.latest("/live/health")
             assert not health["input_fresh"] and health["source"] == "none", health
             assert not errors, errors
