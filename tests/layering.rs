@@ -4,8 +4,10 @@
 
 use std::process::Command;
 
-/// Crates of the application's I/O: live IPC, the terminal, the CLI, progress bars, figures.
-const APPLICATION_ONLY: [&str; 5] = ["iceoryx2", "plotters", "clap", "indicatif", "rustix"];
+/// Crates of the application's I/O: live IPC, the terminal, the CLI, progress bars, figures,
+/// the live servers (the Foxglove SDK and its async runtime).
+const APPLICATION_ONLY: [&str; 7] =
+    ["iceoryx2", "plotters", "clap", "indicatif", "rustix", "foxglove", "tokio"];
 
 /// The names of the crates `package` depends on (normal dependencies), to `depth` levels
 /// (`None`: all).
