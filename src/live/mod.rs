@@ -812,6 +812,7 @@ where
             worst_tick_ms: stats.worst_work_ns as f64 / 1e6,
             fell,
             viewers,
+            object_visible: observation.and_then(|o| o.visible),
         };
         servers.foxglove.publish_health(&h, runlog::nanos(state.time));
     }

@@ -377,6 +377,9 @@ pub struct Health {
     pub fell: bool,
     /// Clients connected to the WebSocket server.
     pub viewers: u64,
+    /// Whether the head camera sees the scene's object (the world's visibility check; `None`:
+    /// no object, or the kinematic world).
+    pub object_visible: Option<bool>,
 }
 
 fn health_schema() -> serde_json::Value {
@@ -392,6 +395,7 @@ fn health_schema() -> serde_json::Value {
             "source": {"type": "string", "enum": ["page", "iceoryx2", "none"]},
             "watchdog_trips": int, "refused": int, "refused_clients": int, "late_ticks": int,
             "worst_tick_ms": num, "fell": boolean, "viewers": int,
+            "object_visible": {"type": ["boolean", "null"]},
         }
     })
 }

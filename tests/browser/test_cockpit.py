@@ -545,6 +545,7 @@ def test_the_hidden_object_appears_in_the_head_camera_after_the_turn(browser):
         watcher = Watcher(run.ws_url, topics=("/controller/state", "/live/health", "/input/raw",
                                               "/camera/head/image"))
         counts = []
+        visible_at_start = watcher.latest("/live/health")["object_visible"]
         try:
             config = c.eval("() => window.cockpit.config")
             target = next(p for p in config["props"] if p["name"] == "object")
@@ -552,19 +553,30 @@ def test_the_hidden_object_appears_in_the_head_camera_after_the_turn(browser):
             at_start = count_target(main_view_pixels(c))
             save(c, "cockpit_start.png")
 
+            # The script is played by the robot's clock (its sim time), not the wall clock:
+            # on a loaded machine the live loop falls behind real time, and a script played
+            # by the wall would be squeezed into fewer ticks.
+            t_start = watcher.latest()["time"]
+
+            def script_time():
+                return watcher.latest()["time"] - t_start
+
             async def drive():
                 fx = watcher.fx
                 ch = await fx.advertise("/cockpit/input", "headsteer.CockpitInput")
                 await asyncio.sleep(0.2)
-                return await fx.publish_for(ch, end, lambda seq: {
-                    "token": run.token, "sequence": seq, "buttons": 0,
-                    "axes": command_at(rows, (seq - 1) / 100.0)}, 100.0)
+                seq = 0
+                while (t := script_time()) < end:
+                    seq += 1
+                    await fx.publish(ch, {"token": run.token, "sequence": seq, "buttons": 0,
+                                          "axes": command_at(rows, t)})
+                    await asyncio.sleep(0.01)
+                return seq
 
-            t0 = time.monotonic()
             driving = asyncio.run_coroutine_threadsafe(drive(), watcher.loop)
             best = (0, None)
             while not driving.done():
-                t = time.monotonic() - t0
+                t = script_time()
                 if t >= 70.0:  # the turn starts at 67 s
                     n = count_target(main_view_pixels(c))
                     counts.append((round(t, 1), n, round(c.head()["yaw"], 2)))
@@ -575,6 +587,8 @@ def test_the_hidden_object_appears_in_the_head_camera_after_the_turn(browser):
             sent = driving.result()
             last = watcher.latest()
             images = [m.data for m in list(watcher.fx.messages) if m.topic == "/camera/head/image"]
+            seen_by_world = [m.data["object_visible"] for m in list(watcher.fx.messages)
+                             if m.topic == "/live/health"]
             assert not c.errors, c.errors
         finally:
             watcher.stop()
@@ -583,16 +597,21 @@ def test_the_hidden_object_appears_in_the_head_camera_after_the_turn(browser):
         report = run.report()
     print(f"\ntarget pixels at the start: {at_start}; after the turn (time s, pixels, base yaw): "
           f"{counts}")
-    assert sent >= 0.95 * end * 100, sent
+    assert sent >= 0.5 * end * 100, sent  # about 100 Hz (fewer while the machine is busy)
     assert report["fell"] is False, report
     assert last["steps"] >= 5, last["steps"]
     assert at_start < 10, f"the object is seen at the start: {at_start} pixels"
     assert best[0] >= 200, f"the object is not seen after the turn: {counts}"
     # A second method agrees: the server's ray-cast head camera (foxglove.RawImage) has no
-    # magenta in its first image and has it in the last one, as the page's WebGL view.
+    # magenta in its first image and has it after the turn, as the page's WebGL view.
     def raycast(m):
         rgb = np.frombuffer(base64.b64decode(m["data"]), np.uint8)
         return count_target(rgb.reshape(m["height"], m["width"], 3))
     assert len(images) > 10, len(images)
+    assert raycast(images[0]) == 0, raycast(images[0])
+    assert max(raycast(m) for m in images) > 20
+    # And a third: the world's visibility check (view frustum and occluders, /live/health):
+    # not visible at the start, visible after the turn.
+    assert visible_at_start is False and any(seen_by_world), (visible_at_start, seen_by_world[-5:])
     assert raycast(images[0]) == 0 and raycast(images[-1]) > 20, (
         raycast(images[0]), raycast(images[-1]))
