@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use zmp_preview::Foot;
 
-use crate::error::{ModelError, toml_message};
+use crate::error::{ModelError, toml_message, toml_place};
 use crate::kinematics::Data;
 use crate::model::{FrameId, Model, Pose};
 
@@ -96,10 +96,12 @@ impl RobotConfig {
         };
         let f = raw.feet;
         if !(f.length.is_finite() && f.width.is_finite() && f.length > 0.0 && f.width > 0.0) {
-            return Err(ModelError::Config("feet length and width must be positive".into()));
+            return Err(ModelError::Config("feet length and width must be positive".into())
+                .at(toml_place(text, &["feet"])));
         }
         if let Some((k, _)) = raw.half_sitting.iter().find(|(_, v)| !v.is_finite()) {
-            return Err(ModelError::Config(format!("half_sitting.{k} is not a finite number")));
+            return Err(ModelError::Config(format!("half_sitting.{k} is not a finite number"))
+                .at(toml_place(text, &["half_sitting", k])));
         }
         if let Some((k, _)) = raw.ik_limits.iter().find(|(_, l)| {
             !(l.lower.is_none_or(f64::is_finite)
@@ -108,7 +110,8 @@ impl RobotConfig {
         }) {
             return Err(ModelError::Config(format!(
                 "ik_limits.{k}: lower and upper must be finite degrees with lower < upper"
-            )));
+            ))
+            .at(toml_place(text, &["ik_limits", k])));
         }
         Ok(RobotConfig {
             name: raw.name,
@@ -129,15 +132,27 @@ impl RobotConfig {
         RobotConfig::from_toml_str(&text, path.parent()).map_err(|e| e.in_file(path))
     }
 
+    /// Where the key at `path` is in the config text (for errors).
+    fn place(&self, path: &[&str]) -> Option<crate::Place> {
+        toml_place(&self.source, path)
+    }
+
     /// Checks the config against a model: frames exist, the base frame is the root, and the
-    /// half-sitting joints exist and lie within their limits.
+    /// half-sitting joints exist and lie within their limits. Errors name the key's line.
     pub fn validate(&self, model: &Model) -> Result<(), ModelError> {
         let f = &self.frames;
-        for name in
-            [&f.base, &f.waist, &f.chest, &f.head, &f.head_camera, &f.left_sole, &f.right_sole]
-        {
+        for (key, name) in [
+            ("base", &f.base),
+            ("waist", &f.waist),
+            ("chest", &f.chest),
+            ("head", &f.head),
+            ("head_camera", &f.head_camera),
+            ("left_sole", &f.left_sole),
+            ("right_sole", &f.right_sole),
+        ] {
             model.frame_id(name).map_err(|_| {
                 ModelError::Config(format!("frame '{name}' is not a link of the URDF"))
+                    .at(self.place(&["frames", key]))
             })?;
         }
         if model.frames()[model.frame_id(&f.base)?.0].body != 0 {
@@ -145,7 +160,8 @@ impl RobotConfig {
                 "base frame '{}' is not the URDF root '{}'",
                 f.base,
                 model.bodies()[0].name
-            )));
+            ))
+            .at(self.place(&["frames", "base"])));
         }
         self.ik_limits(model)?;
         self.half_sitting_q(model).map(|_| ())
@@ -156,8 +172,9 @@ impl RobotConfig {
     pub fn ik_limits(&self, model: &Model) -> Result<Vec<(usize, f64, f64)>, ModelError> {
         let mut out = Vec::with_capacity(self.ik_limits_deg.len());
         for (name, lim) in &self.ik_limits_deg {
+            let at = || self.place(&["ik_limits", name]);
             let i = model.joint_index(name).map_err(|_| {
-                ModelError::Config(format!("ik_limits names unknown joint '{name}'"))
+                ModelError::Config(format!("ik_limits names unknown joint '{name}'")).at(at())
             })?;
             let l = model.joints()[i].limits;
             let lo = lim.lower.map_or(l.lower, f64::to_radians);
@@ -170,13 +187,15 @@ impl RobotConfig {
                     "ik_limits.{name} is empty or leaves the URDF limits [{:.1}°, {:.1}°]",
                     l.lower.to_degrees(),
                     l.upper.to_degrees()
-                )));
+                ))
+                .at(at()));
             }
             let hs = self.half_sitting_deg.get(name).copied().unwrap_or(0.0).to_radians();
             if !(hs >= lo && hs <= hi) {
                 return Err(ModelError::Config(format!(
                     "ik_limits.{name} does not contain the half-sitting angle"
-                )));
+                ))
+                .at(at()));
             }
             out.push((i, lo, hi));
         }
@@ -187,15 +206,17 @@ impl RobotConfig {
     pub fn half_sitting_q(&self, model: &Model) -> Result<Vec<f64>, ModelError> {
         let mut q = vec![0.0; model.nq()];
         for (name, deg) in &self.half_sitting_deg {
+            let at = || self.place(&["half_sitting", name]);
             let i = model.joint_index(name).map_err(|_| {
-                ModelError::Config(format!("half_sitting names unknown joint '{name}'"))
+                ModelError::Config(format!("half_sitting names unknown joint '{name}'")).at(at())
             })?;
             let v = deg.to_radians();
             let l = model.joints()[i].limits;
             if v < l.lower || v > l.upper {
                 return Err(ModelError::Config(format!(
                     "half_sitting.{name} = {deg}° is outside the joint limits"
-                )));
+                ))
+                .at(at()));
             }
             q[i] = v;
         }

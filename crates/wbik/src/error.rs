@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+pub use urdf_load::Place;
+
 /// Everything that can go wrong while building or querying a [`crate::Model`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {
@@ -56,16 +58,15 @@ pub enum ModelError {
         /// Its URDF type.
         kind: String,
     },
-    /// Mimic joints are refused rather than silently treated as independent.
-    #[error("joint '{0}' is a mimic joint; mimic joints are not supported")]
-    Mimic(String),
     /// A joint axis of (near) zero length.
     #[error("joint '{0}' has a zero or non-finite axis")]
     ZeroAxis(String),
     /// NaN or infinity somewhere in the description.
     #[error("non-finite number in {0}")]
     NonFinite(String),
-    /// A mass or inertia that is not physical.
+    /// A mass or inertia that is not a number the model can use (non-finite, negative
+    /// mass). Inertias that are numbers but not physical are not errors
+    /// ([`crate::Model::inertia_issues`]).
     #[error("link '{link}': {reason}")]
     InvalidInertial {
         /// The link.
@@ -103,6 +104,14 @@ pub enum ModelError {
     /// An invalid robot config.
     #[error("config: {0}")]
     Config(String),
+    /// An error at a place in a file: the line, column and element (URDF) or key (TOML).
+    #[error("{place}: {error}")]
+    At {
+        /// Where.
+        place: Place,
+        /// What is wrong there.
+        error: Box<ModelError>,
+    },
     /// An error in a file (a URDF or a robot config): the file, then the error, which names
     /// the line and column where the parser knows them.
     #[error("{}: {error}", path.display())]
@@ -122,6 +131,54 @@ impl ModelError {
             e => ModelError::InFile { path: path.to_path_buf(), error: Box::new(e) },
         }
     }
+}
+
+impl ModelError {
+    /// The error itself, without the file and place it was found at.
+    pub fn inner(&self) -> &ModelError {
+        match self {
+            ModelError::At { error, .. } | ModelError::InFile { error, .. } => error.inner(),
+            e => e,
+        }
+    }
+
+    /// This error, said to be at `place` (when known; an error placed already keeps its own).
+    pub fn at(self, place: Option<Place>) -> ModelError {
+        match (self, place) {
+            (e @ (ModelError::At { .. } | ModelError::InFile { .. }), _) | (e, None) => e,
+            (e, Some(place)) => ModelError::At { place, error: Box::new(e) },
+        }
+    }
+}
+
+impl From<urdf_load::UrdfError> for ModelError {
+    fn from(e: urdf_load::UrdfError) -> ModelError {
+        match e {
+            urdf_load::UrdfError::Syntax { .. } => ModelError::Urdf(e.to_string()),
+            urdf_load::UrdfError::Invalid { place, message } => ModelError::Urdf(message).at(place),
+        }
+    }
+}
+
+/// Where the key at `path` (e.g. `["frames", "left_sole"]`) is written in TOML `text`: its
+/// line, column and dotted name; `None` when the text does not parse or has no such key.
+pub fn toml_place(text: &str, path: &[&str]) -> Option<Place> {
+    use toml::de::{DeTable, DeValue};
+    let doc = DeTable::parse(text).ok()?;
+    let mut table = doc.get_ref();
+    let mut span = None;
+    for (k, key) in path.iter().enumerate() {
+        let (name, value) = table.get_key_value(*key)?;
+        span = Some(name.span());
+        if k + 1 < path.len() {
+            match value.get_ref() {
+                DeValue::Table(t) => table = t,
+                _ => return None,
+            }
+        }
+    }
+    let (line, column) = line_column(text, span?.start);
+    Some(Place { line, column, element: path.join(".") })
 }
 
 /// Line and column (from 1) of byte `offset` in `text`; columns count characters.

@@ -16,8 +16,11 @@ pub mod builtin;
 pub mod ik;
 
 pub use config::{FeetConfig, FrameNames, IkLimitDeg, Robot, RobotConfig};
-pub use error::{ModelError, line_column, toml_message};
+pub use error::{ModelError, Place, line_column, toml_message, toml_place};
 pub use kinematics::Data;
 pub use model::{Body, Frame, FrameId, Joint, JointKind, JointLimits, Model, Pose};
+/// What loading reports about a URDF (from `urdf_load`): non-physical inertias, locked
+/// mimic joints.
+pub use urdf_load::{InertiaFault, InertiaIssue, LockedMimic};
 /// Left or right foot: the workspace's one foot type (from `zmp_preview`).
 pub use zmp_preview::Foot;

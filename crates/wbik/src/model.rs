@@ -10,6 +10,8 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
+use urdf_load::{InertiaIssue, LockedMimic, Places};
+
 use crate::error::ModelError;
 
 /// A rigid transform (rotation + translation), metres.
@@ -104,6 +106,8 @@ pub struct Model {
     /// Total mass of each body's subtree.
     pub(crate) subtree_mass: Vec<f64>,
     total_mass: f64,
+    locked_mimic: Vec<LockedMimic>,
+    inertia_issues: Vec<InertiaIssue>,
 }
 
 fn finite3(v: &[f64; 3]) -> bool {
@@ -142,17 +146,9 @@ fn link_inertial(link: &urdf_rs::Link) -> Result<(f64, Vector3<f64>, Matrix3<f64
     if vals.iter().any(|v| !v.is_finite()) {
         return Err(bad("non-finite inertia"));
     }
-    let local = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
-    let scale = local.abs().max().max(1e-12);
-    let eig = local.symmetric_eigenvalues();
-    if eig.iter().any(|&e| e < -1e-9 * scale) {
-        return Err(bad("inertia is not positive semi-definite"));
-    }
-    let (a, b, c) = (eig[0], eig[1], eig[2]);
-    let tol = 1e-9 * scale;
-    if a + b < c - tol || a + c < b - tol || b + c < a - tol {
-        return Err(bad("inertia violates the triangle inequality"));
-    }
+    // Not checked for physical validity: the kinematics use masses and centres of mass only
+    // (`Model::inertia_issues` lists the links whose inertia is not physical).
+    let local = urdf_load::inertia::matrix(i);
     let frame = urdf_pose(&ine.origin, || format!("inertial origin of link '{}'", link.name))?;
     let r = frame.rotation.to_rotation_matrix();
     let rotated = r.matrix() * local * r.matrix().transpose();
@@ -189,40 +185,51 @@ impl InertialSum {
 }
 
 impl Model {
-    /// Loads a model from a URDF file.
+    /// Loads a model from a URDF file; errors name the file (and the line, see
+    /// [`Model::from_urdf_str`]).
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Model, ModelError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path)
             .map_err(|e| ModelError::Io { path: path.to_path_buf(), reason: e.to_string() })?;
-        Model::from_urdf_str(&text)
+        Model::from_urdf_str(&text).map_err(|e| e.in_file(path))
     }
 
     /// Loads a model from URDF text.
     ///
     /// The root link becomes the floating base. Actuated joints keep the file's order whenever it
     /// lists parents before children (as almost every URDF does); otherwise the order is the
-    /// parent-before-child order closest to the file's.
+    /// parent-before-child order closest to the file's. Visual-only elements are not read,
+    /// `<mimic>` on fixed joints is ignored and movable mimic joints are locked at their
+    /// reference ([`urdf_load::lock_mimic_joints`]; [`Model::locked_mimic_joints`] lists
+    /// them). Errors about an element name its line, column and element
+    /// ([`ModelError::At`]).
     pub fn from_urdf_str(text: &str) -> Result<Model, ModelError> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| {
-            // urdf-rs parses a rewritten copy of the text and knows no place in the file: find
-            // the first XML error in the text itself, with its line and column.
-            ModelError::Urdf(xml_error_at(text).unwrap_or_else(|| {
-                let msg = e.to_string();
-                msg.split_whitespace().collect::<Vec<_>>().join(" ")
-            }))
-        })?;
-        Model::from_urdf(&robot)
+        let parsed = urdf_load::read(text)?;
+        Model::build(parsed.robot, Some(&parsed.places))
     }
 
-    /// Builds a model from an already parsed URDF.
+    /// Builds a model from an already parsed URDF (as [`Model::from_urdf_str`], without
+    /// places in errors).
     pub fn from_urdf(robot: &urdf_rs::Robot) -> Result<Model, ModelError> {
+        Model::build(robot.clone(), None)
+    }
+
+    fn build(mut robot: urdf_rs::Robot, places: Option<&Places>) -> Result<Model, ModelError> {
+        let locked_mimic = urdf_load::lock_mimic_joints(&mut robot, places)?;
+        let robot = &robot;
+        let at_robot = || places.and_then(Places::robot);
+        let at_link = |name: &str| places.and_then(|p| p.element("link", name));
+        let in_joint =
+            |name: &str, path: &str| places.and_then(|p| p.inside("joint", name, path, 0));
+        let in_link = |name: &str, path: &str| places.and_then(|p| p.inside("link", name, path, 0));
         if robot.links.is_empty() {
-            return Err(ModelError::Empty);
+            return Err(ModelError::Empty.at(at_robot()));
         }
         let mut link_ix: BTreeMap<&str, usize> = BTreeMap::new();
         for (i, l) in robot.links.iter().enumerate() {
             if link_ix.insert(l.name.as_str(), i).is_some() {
-                return Err(ModelError::DuplicateName { kind: "link", name: l.name.clone() });
+                return Err(ModelError::DuplicateName { kind: "link", name: l.name.clone() }
+                    .at(places.and_then(|p| p.nth("link", &l.name, 1))));
             }
         }
         let mut joint_names: BTreeMap<&str, usize> = BTreeMap::new();
@@ -230,19 +237,20 @@ impl Model {
         let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
         for (ji, j) in robot.joints.iter().enumerate() {
             if joint_names.insert(j.name.as_str(), ji).is_some() {
-                return Err(ModelError::DuplicateName { kind: "joint", name: j.name.clone() });
+                return Err(ModelError::DuplicateName { kind: "joint", name: j.name.clone() }
+                    .at(places.and_then(|p| p.nth("joint", &j.name, 1))));
             }
             let find = |role: &'static str, link: &str| {
-                link_ix.get(link).copied().ok_or_else(|| ModelError::MissingLink {
-                    joint: j.name.clone(),
-                    role,
-                    link: link.to_string(),
+                link_ix.get(link).copied().ok_or_else(|| {
+                    ModelError::MissingLink { joint: j.name.clone(), role, link: link.to_string() }
+                        .at(in_joint(&j.name, role))
                 })
             };
             let p = find("parent", &j.parent.link)?;
             let c = find("child", &j.child.link)?;
             if parent_of[c].is_some() {
-                return Err(ModelError::MultipleParents(j.child.link.clone()));
+                return Err(ModelError::MultipleParents(j.child.link.clone())
+                    .at(in_joint(&j.name, "child")));
             }
             parent_of[c] = Some(ji);
             children[p].push(ji);
@@ -255,11 +263,9 @@ impl Model {
                     return Err(ModelError::UnsupportedJoint {
                         joint: j.name.clone(),
                         kind: format!("{other:?}").to_lowercase(),
-                    });
+                    }
+                    .at(places.and_then(|p| p.element("joint", &j.name))));
                 }
-            }
-            if j.mimic.is_some() {
-                return Err(ModelError::Mimic(j.name.clone()));
             }
         }
         let roots: Vec<usize> =
@@ -271,7 +277,7 @@ impl Model {
             } else {
                 format!("{} ({})", names.len(), names.join(", "))
             };
-            return Err(ModelError::Roots(desc));
+            return Err(ModelError::Roots(desc).at(at_robot()));
         }
         let root = roots[0];
 
@@ -288,21 +294,22 @@ impl Model {
             let p = link_ix[j.parent.link.as_str()];
             let c = link_ix[j.child.link.as_str()];
             let (pbody, pplace) = body_of_link[p].expect("parent placed before child");
-            let origin = urdf_pose(&j.origin, || format!("origin of joint '{}'", j.name))?;
+            let origin = urdf_pose(&j.origin, || format!("origin of joint '{}'", j.name))
+                .map_err(|e| e.at(in_joint(&j.name, "origin")))?;
             let placement = pplace * origin;
             if j.joint_type == urdf_rs::JointType::Fixed {
                 body_of_link[c] = Some((pbody, placement));
             } else {
                 let axis = Vector3::from(j.axis.xyz.0);
                 if !finite3(&j.axis.xyz.0) || axis.norm() < 1e-9 {
-                    return Err(ModelError::ZeroAxis(j.name.clone()));
+                    return Err(ModelError::ZeroAxis(j.name.clone()).at(in_joint(&j.name, "axis")));
                 }
                 let kind = match j.joint_type {
                     urdf_rs::JointType::Revolute => JointKind::Revolute,
                     urdf_rs::JointType::Continuous => JointKind::Continuous,
                     _ => JointKind::Prismatic,
                 };
-                let limits = joint_limits(j, kind)?;
+                let limits = joint_limits(j, kind).map_err(|e| e.at(in_joint(&j.name, "limit")))?;
                 joints.push(Joint {
                     name: j.name.clone(),
                     kind,
@@ -318,14 +325,17 @@ impl Model {
             heap.extend(children[c].iter().map(|&j| Reverse(j)));
         }
         if let Some(l) = body_of_link.iter().position(|b| b.is_none()) {
-            return Err(ModelError::Cycle(robot.links[l].name.clone()));
+            return Err(
+                ModelError::Cycle(robot.links[l].name.clone()).at(at_link(&robot.links[l].name))
+            );
         }
 
         let mut frames = Vec::with_capacity(robot.links.len());
         let mut frame_lookup = BTreeMap::new();
         for (li, link) in robot.links.iter().enumerate() {
             let (body, placement) = body_of_link[li].expect("all links placed");
-            let (m, c, i) = link_inertial(link)?;
+            let (m, c, i) =
+                link_inertial(link).map_err(|e| e.at(in_link(&link.name, "inertial")))?;
             inertials[body].add(&placement, m, c, i);
             frame_lookup.insert(link.name.clone(), frames.len());
             frames.push(Frame { name: link.name.clone(), body, placement });
@@ -340,7 +350,7 @@ impl Model {
             .collect();
         let total_mass: f64 = bodies.iter().map(|b| b.mass).sum();
         if total_mass <= 0.0 {
-            return Err(ModelError::ZeroMass);
+            return Err(ModelError::ZeroMass.at(at_robot()));
         }
         let mut supports: Vec<Vec<usize>> = vec![Vec::new()];
         for (ji, j) in joints.iter().enumerate() {
@@ -363,7 +373,24 @@ impl Model {
             supports,
             subtree_mass,
             total_mass,
+            locked_mimic,
+            inertia_issues: urdf_load::inertia_issues(robot, places),
         })
+    }
+
+    /// The movable mimic joints of the URDF, locked at their reference (now fixed joints,
+    /// not in `q`), in URDF order.
+    pub fn locked_mimic_joints(&self) -> &[LockedMimic] {
+        &self.locked_mimic
+    }
+
+    /// The links whose inertia is not physical (not positive semi-definite, or principal
+    /// moments breaking the triangle inequality), all of them, in URDF order. The model keeps
+    /// them as written, as Pinocchio does: kinematics, Jacobians and the centre of mass use
+    /// only masses and centres of mass. A simulator must repair them (`sim_rapier` does,
+    /// by [`urdf_load::inertia`]'s rule); [`urdf_load::inertia::report`] words the list.
+    pub fn inertia_issues(&self) -> &[InertiaIssue] {
+        &self.inertia_issues
     }
 
     /// Number of joint positions (one per actuated joint).
@@ -488,22 +515,4 @@ fn joint_limits(j: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimits, Mode
     }
     // URDF uses 0 for "not given"; a zero speed limit would freeze the joint, so read it as none.
     Ok(JointLimits { lower, upper, velocity: pos_inf(l.velocity), effort: pos_inf(l.effort) })
-}
-
-/// The first XML syntax error of `text` as `line L, column C: message` (xml-rs), if any.
-fn xml_error_at(text: &str) -> Option<String> {
-    use xml::common::Position;
-    let reader = xml::reader::EventReader::new(text.as_bytes());
-    for event in reader {
-        match event {
-            Ok(xml::reader::XmlEvent::EndDocument) => return None,
-            Ok(_) => {}
-            Err(e) => {
-                let p = e.position();
-                let msg = e.msg().split_whitespace().collect::<Vec<_>>().join(" ");
-                return Some(format!("line {}, column {}: {msg}", p.row + 1, p.column + 1));
-            }
-        }
-    }
-    None
 }
