@@ -59,6 +59,9 @@ pub use error::SimError;
 pub use measurement::{Fall, FallReason, FootContact, Measurement};
 pub use scene::{Prop, PropKind, Scene, SceneBuilder};
 pub use settings::{GainRule, Gains, SimSettings, SimSettingsBuilder};
+/// What loading reports about a URDF: inertias repaired ([`World::inertia_repairs`]), mimic
+/// joints locked ([`World::locked_mimic_joints`]).
+pub use urdf_load::{InertiaIssue, LockedMimic};
 pub use world::{CameraSnapshot, Urdf, World, look_at};
 /// The feet of [`Measurement::feet`], the project's one foot type.
 pub use zmp_preview::Foot;

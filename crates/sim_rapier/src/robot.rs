@@ -92,6 +92,10 @@ pub(crate) struct RobotDesc {
     /// Joint indices in build order (parents first).
     pub build_order: Vec<usize>,
     pub shapes: Vec<ShapeDesc>,
+    /// Movable mimic joints locked at their reference (fixed joints here).
+    pub locked_mimic: Vec<urdf_load::LockedMimic>,
+    /// Links whose non-physical inertia was repaired (`urdf_load::inertia`'s rule).
+    pub inertia_repairs: Vec<urdf_load::InertiaIssue>,
 }
 
 fn urdf_pose(p: &urdf_rs::Pose, what: &str) -> Result<Isometry3<f64>, SimError> {
@@ -115,9 +119,23 @@ fn x_onto(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
 }
 
 impl RobotDesc {
-    /// Parses and checks the whole tree. Nothing here touches a world.
-    pub fn from_urdf(robot: &urdf_rs::Robot) -> Result<RobotDesc, SimError> {
+    /// Reads URDF text (visual-only elements ignored; errors with their line and element)
+    /// and builds the description.
+    pub fn from_text(text: &str) -> Result<RobotDesc, SimError> {
+        let parsed = urdf_load::read(text).map_err(|e| SimError::Urdf(e.to_string()))?;
+        RobotDesc::from_urdf(parsed.robot, Some(&parsed.places))
+    }
+
+    /// Checks the whole tree: mimic joints locked ([`urdf_load::lock_mimic_joints`]),
+    /// non-physical inertias repaired ([`urdf_load::inertia`]). Nothing here touches a world.
+    pub fn from_urdf(
+        mut robot: urdf_rs::Robot,
+        places: Option<&urdf_load::Places>,
+    ) -> Result<RobotDesc, SimError> {
         let urdf = |m: String| SimError::Urdf(m);
+        let locked_mimic = urdf_load::lock_mimic_joints(&mut robot, places)
+            .map_err(|e| SimError::Urdf(e.to_string()))?;
+        let robot = &robot;
         if robot.links.is_empty() {
             return Err(urdf("no links".into()));
         }
@@ -148,9 +166,6 @@ impl RobotDesc {
                 return Err(urdf(format!("link '{}' is the child of two joints", jt.child.link)));
             }
             children[p].push(j);
-            if jt.mimic.is_some() {
-                return Err(urdf(format!("joint '{}' is a mimic joint (not supported)", jt.name)));
-            }
         }
         let roots: Vec<usize> =
             (0..robot.links.len()).filter(|&i| parent_joint[i].is_none()).collect();
@@ -271,6 +286,7 @@ impl RobotDesc {
             )));
         }
 
+        let inertia_repairs = urdf_load::inertia_issues(robot, places);
         let bodies = body_links
             .iter()
             .map(|links| body_mass(robot, links, &link_in_body))
@@ -331,6 +347,8 @@ impl RobotDesc {
             joints: joint_desc.into_iter().flatten().collect(),
             build_order,
             shapes,
+            locked_mimic,
+            inertia_repairs,
         })
     }
 }
@@ -354,16 +372,11 @@ fn body_mass(
                 l.name
             )));
         }
-        let inertia = Matrix3::new(t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz);
-        let eig = inertia.symmetric_eigenvalues();
-        let tol = 1e-9 * inertia.norm();
-        if eig.iter().any(|&e| e < -tol)
-            || (0..3).any(|k| eig[k] > eig[(k + 1) % 3] + eig[(k + 2) % 3] + tol)
-        {
-            return Err(SimError::Urdf(format!(
-                "link '{}': inertia is not physical (not positive or breaks the triangle inequality)",
-                l.name
-            )));
+        let mut inertia = urdf_load::inertia::matrix(t);
+        // A non-physical inertia would make the solver gain energy: the nearest valid one
+        // (the same links `RobotDesc::inertia_repairs` lists).
+        if urdf_load::inertia::fault(&inertia).is_some() {
+            inertia = urdf_load::inertia::nearest_valid(&inertia, m);
         }
         if m == 0.0 {
             continue;

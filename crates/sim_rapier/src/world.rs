@@ -199,16 +199,25 @@ impl World {
     ) -> Result<World, SimError> {
         settings.validate()?;
         scene.validate()?;
-        let parsed = match urdf {
-            Urdf::Text(t) => urdf_rs::read_from_string(t),
+        let desc = match urdf {
+            Urdf::Text(t) => RobotDesc::from_text(t),
             Urdf::File(p) => {
                 let text = std::fs::read_to_string(p)
                     .map_err(|e| SimError::Io { path: p.to_path_buf(), reason: e.to_string() })?;
-                urdf_rs::read_from_string(&text)
+                RobotDesc::from_text(&text).map_err(|e| match e {
+                    SimError::Urdf(m) => SimError::Urdf(format!("{}: {m}", p.display())),
+                    e => e,
+                })
             }
+        }?;
+        if !desc.inertia_repairs.is_empty() {
+            // Never silently: the simulated robot differs from its URDF here.
+            eprintln!(
+                "sim_rapier: warning: {}; each replaced by the nearest valid inertia with the \
+                 same principal axes",
+                urdf_load::inertia::report(&desc.inertia_repairs)
+            );
         }
-        .map_err(|e| SimError::Urdf(e.to_string()))?;
-        let desc = RobotDesc::from_urdf(&parsed)?;
 
         let joint_names: Vec<String> = desc.joints.iter().map(|j| j.name.clone()).collect();
         let joint_index: HashMap<String, usize> =
@@ -421,6 +430,19 @@ impl World {
         rb.reset_forces(true);
         rb.add_force(to_vec(force), true);
         Ok(())
+    }
+
+    /// The links whose URDF inertia is not physical and which this world gives the nearest
+    /// valid one instead (principal axes kept; the rule is `urdf_load::inertia`'s), all of
+    /// them, in URDF order; `World::new` prints them as one warning on stderr.
+    pub fn inertia_repairs(&self) -> &[urdf_load::InertiaIssue] {
+        &self.desc.inertia_repairs
+    }
+
+    /// The URDF's movable mimic joints, locked at their reference: fixed here, not in
+    /// [`World::joint_names`].
+    pub fn locked_mimic_joints(&self) -> &[urdf_load::LockedMimic] {
+        &self.desc.locked_mimic
     }
 
     /// Total mass of the robot, kg (from Rapier's bodies).

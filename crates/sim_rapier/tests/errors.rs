@@ -75,12 +75,12 @@ fn the_tiny_robot_splits_at_a_revolute_joint_only() {
 #[test]
 fn bad_urdfs_are_refused() {
     let mimic = r#"<joint name="m" type="revolute"><parent link="base"/><child link="x"/>
-        <mimic joint="lj"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#;
+        <mimic joint="ghost"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#;
     let x = r#"<link name="x"/>"#;
     let cases: Vec<(&str, String)> = vec![
         ("not xml", "this is not a robot".into()),
         ("no links", r#"<robot name="r"></robot>"#.into()),
-        ("mimic", tiny(mimic, x)),
+        ("mimic of no joint", tiny(mimic, x)),
         (
             "floating",
             tiny(
@@ -133,13 +133,6 @@ fn bad_urdfs_are_refused() {
             tiny(
                 r#"<joint name="f" type="fixed"><parent link="base"/><child link="x"/></joint>"#,
                 r#"<link name="x"><inertial><mass value="-1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
-            ),
-        ),
-        (
-            "unphysical inertia",
-            tiny(
-                r#"<joint name="f" type="fixed"><parent link="base"/><child link="x"/></joint>"#,
-                r#"<link name="x"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="5"/></inertial></link>"#,
             ),
         ),
         (
