@@ -523,6 +523,25 @@ fn model_summary(config: &Config) -> Result<(), ControllerError> {
         "half-sitting     waist {:.4} m, CoM height {:.4} m, feet {spacing:.3} m apart",
         base.translation.z, com.z
     );
+    let locked = m.locked_mimic_joints();
+    if !locked.is_empty() {
+        let names: Vec<String> =
+            locked.iter().map(|l| format!("{} ({})", l.joint, l.leader)).collect();
+        println!(
+            "mimic joints     {} locked at their reference: {}",
+            locked.len(),
+            names.join(", ")
+        );
+    }
+    let issues = m.inertia_issues();
+    if !issues.is_empty() {
+        // Not used by the kinematics; the Rapier world repairs them and warns again.
+        eprintln!(
+            "headsteer: warning: {} (the kinematics use only masses and centres of mass; the \
+             Rapier world replaces each by the nearest valid inertia)",
+            wbik::inertia::report(issues)
+        );
+    }
     Ok(())
 }
 

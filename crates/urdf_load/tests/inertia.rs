@@ -129,8 +129,8 @@ fn romeo_laas_small_has_five_bad_links_reported_at_once() {
     // numpy: body's principal moments.
     let body = issues.iter().find(|i| i.link == "body").unwrap();
     let numpy = [-0.02134675, 0.05210407, 0.09895228];
-    for k in 0..3 {
-        assert!((body.moments[k] - numpy[k]).abs() < 1e-8, "{:?}", body.moments);
+    for (got, want) in body.moments.iter().zip(numpy) {
+        assert!((got - want).abs() < 1e-8, "{:?}", body.moments);
     }
     assert_eq!(body.fault, InertiaFault::NotPositive);
     for i in &issues {

@@ -19,6 +19,8 @@ pub use config::{FeetConfig, FrameNames, IkLimitDeg, Robot, RobotConfig};
 pub use error::{ModelError, Place, line_column, toml_message, toml_place};
 pub use kinematics::Data;
 pub use model::{Body, Frame, FrameId, Joint, JointKind, JointLimits, Model, Pose};
+/// The inertia check and repair rule (from `urdf_load`).
+pub use urdf_load::inertia;
 /// What loading reports about a URDF (from `urdf_load`): non-physical inertias, locked
 /// mimic joints.
 pub use urdf_load::{InertiaFault, InertiaIssue, LockedMimic};

@@ -9,14 +9,24 @@ use wbik::{Data, InertiaFault, Model, Pose};
 #[path = "../../urdf_load/tests/support/robot_data.rs"]
 mod data;
 
+/// A `<joint>` as this test reads it.
+struct XmlJoint {
+    name: String,
+    kind: String,
+    parent: String,
+    child: String,
+    origin: Isometry3<f64>,
+    axis: Vector3<f64>,
+    /// The `<mimic>` offset, when the joint has one.
+    mimic: Option<f64>,
+}
+
 /// What this test reads of a URDF itself (xml-rs events, no urdf-rs).
 #[derive(Default)]
 struct Xml {
-    /// name → (type, parent, child, origin, axis, mimic offset).
-    joints: Vec<(String, String, String, String, Isometry3<f64>, Vector3<f64>, Option<f64>)>,
+    joints: Vec<XmlJoint>,
     /// link name → (mass, centre of mass in the link frame).
     links: BTreeMap<String, (f64, Vector3<f64>)>,
-    limits: BTreeMap<String, (f64, f64)>,
 }
 
 fn numbers(s: &str) -> Vec<f64> {
@@ -50,15 +60,15 @@ fn read_xml(text: &str) -> Xml {
                 match p[1..] {
                     ["joint"] => {
                         cur_name = attr("name").unwrap();
-                        out.joints.push((
-                            cur_name.clone(),
-                            attr("type").unwrap(),
-                            String::new(),
-                            String::new(),
-                            Isometry3::identity(),
-                            Vector3::x(),
-                            None,
-                        ));
+                        out.joints.push(XmlJoint {
+                            name: cur_name.clone(),
+                            kind: attr("type").unwrap(),
+                            parent: String::new(),
+                            child: String::new(),
+                            origin: Isometry3::identity(),
+                            axis: Vector3::x(),
+                            mimic: None,
+                        });
                     }
                     ["link"] => {
                         cur_name = attr("name").unwrap();
@@ -67,16 +77,12 @@ fn read_xml(text: &str) -> Xml {
                     ["joint", x] => {
                         let j = out.joints.last_mut().unwrap();
                         match x {
-                            "parent" => j.2 = attr("link").unwrap(),
-                            "child" => j.3 = attr("link").unwrap(),
-                            "origin" => j.4 = origin(&attributes),
-                            "axis" => j.5 = Vector3::from_vec(numbers(&attr("xyz").unwrap())),
+                            "parent" => j.parent = attr("link").unwrap(),
+                            "child" => j.child = attr("link").unwrap(),
+                            "origin" => j.origin = origin(&attributes),
+                            "axis" => j.axis = Vector3::from_vec(numbers(&attr("xyz").unwrap())),
                             "mimic" => {
-                                j.6 = Some(attr("offset").map_or(0.0, |o| o.parse().unwrap()))
-                            }
-                            "limit" => {
-                                let n = |k| attr(k).map_or(0.0, |v: String| v.parse().unwrap());
-                                out.limits.insert(cur_name.clone(), (n("lower"), n("upper")));
+                                j.mimic = Some(attr("offset").map_or(0.0, |o| o.parse().unwrap()))
                             }
                             _ => {}
                         }
@@ -104,17 +110,17 @@ fn read_xml(text: &str) -> Xml {
 /// World pose of every link with the base (root link) at `base` and the movable joints at
 /// `q` by name; a joint with `<mimic>` sits at its offset (the documented lock).
 fn xml_fk(x: &Xml, base: &Pose, q: &BTreeMap<String, f64>) -> BTreeMap<String, Pose> {
-    let children: Vec<&str> = x.joints.iter().map(|j| j.3.as_str()).collect();
+    let children: Vec<&str> = x.joints.iter().map(|j| j.child.as_str()).collect();
     let root = x.links.keys().find(|l| !children.contains(&l.as_str())).unwrap();
     let mut pose = BTreeMap::from([(root.clone(), *base)]);
     while pose.len() < x.links.len() {
-        for (name, kind, parent, child, o, axis, mimic) in &x.joints {
-            if pose.contains_key(child) || !pose.contains_key(parent) {
+        for j in &x.joints {
+            if pose.contains_key(&j.child) || !pose.contains_key(&j.parent) {
                 continue;
             }
-            let a = Unit::new_normalize(*axis);
-            let v = mimic.unwrap_or_else(|| q.get(name).copied().unwrap_or(0.0));
-            let motion = match kind.as_str() {
+            let a = Unit::new_normalize(j.axis);
+            let v = j.mimic.unwrap_or_else(|| q.get(&j.name).copied().unwrap_or(0.0));
+            let motion = match j.kind.as_str() {
                 "fixed" => Isometry3::identity(),
                 "prismatic" => Isometry3::translation(a.x * v, a.y * v, a.z * v),
                 _ => Isometry3::from_parts(
@@ -122,7 +128,7 @@ fn xml_fk(x: &Xml, base: &Pose, q: &BTreeMap<String, f64>) -> BTreeMap<String, P
                     UnitQuaternion::from_axis_angle(&a, v),
                 ),
             };
-            pose.insert(child.clone(), pose[parent] * o * motion);
+            pose.insert(j.child.clone(), pose[&j.parent] * j.origin * motion);
         }
     }
     pose
@@ -146,7 +152,8 @@ fn humanoids_load_and_match_an_independent_forward_kinematics() {
         let model = Model::from_urdf_file(&path).unwrap_or_else(|e| panic!("{e}"));
         let x = read_xml(&text);
         assert_eq!(model.nq(), nq, "{rel}");
-        let independent = x.joints.iter().filter(|j| j.1 != "fixed" && j.6.is_none()).count();
+        let independent =
+            x.joints.iter().filter(|j| j.kind != "fixed" && j.mimic.is_none()).count();
         assert_eq!(model.nq(), independent, "{rel}");
         let xml_mass = data::xml_total_mass(&text);
         assert!((model.total_mass() - xml_mass).abs() < 1e-12 * xml_mass, "{rel}");
