@@ -207,6 +207,22 @@ fn parse_errors_name_the_file_and_the_line_and_column() {
     assert_eq!(code, Some(1));
     assert!(err.contains("bogus_key"), "{err}");
 
+    // A frame that is not a link of the URDF: the config's file, the key's line and name.
+    let cfg = dir.join("frame.toml");
+    let bad = good.replacen("left_sole = \"l_sole\"", "left_sole = \"left_sole\"", 1);
+    std::fs::write(&cfg, &bad).unwrap();
+    let line = bad.lines().position(|l| l.starts_with("left_sole = \"left_sole\"")).unwrap() + 1;
+    let (code, err) = failure(&["model", "--config", cfg.to_str().unwrap()]);
+    assert_eq!(code, Some(1));
+    assert_eq!(
+        err,
+        format!(
+            "headsteer: {}: line {line}, column 1, frames.left_sole: config: frame 'left_sole' \
+             is not a link of the URDF",
+            cfg.display()
+        )
+    );
+
     // An unknown key in [controller]: its file and place.
     let cfg = dir.join("ctl-key.toml");
     std::fs::write(&cfg, format!("{good}\n[controller]\ndt = 0.005\nbogus = 2\n")).unwrap();

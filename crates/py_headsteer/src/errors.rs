@@ -89,11 +89,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 /// A model error; its `Config` variant is a [`ConfigError`].
 pub fn model(e: wbik::ModelError) -> PyErr {
     use wbik::ModelError as E;
-    let config = match &e {
-        E::Config(_) => true,
-        E::InFile { error, .. } => matches!(**error, E::Config(_)),
-        _ => false,
-    };
+    // Whatever file and place it was found at.
+    let config = matches!(e.inner(), E::Config(_));
     if config { ConfigError::new_err(e.to_string()) } else { ModelError::new_err(e.to_string()) }
 }
 

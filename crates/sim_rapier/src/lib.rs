@@ -9,6 +9,11 @@
 //! and twist, each foot's ground force and centre of pressure, the combined centre of
 //! pressure, and the first fall with its time.
 //!
+//! The URDF is read by `urdf_load`, as the model (`wbik`) reads it: visual-only elements
+//! ignored, movable mimic joints locked at their reference ([`World::locked_mimic_joints`]),
+//! and every link whose inertia is not physical given the nearest valid one (principal axes
+//! kept), printed in one warning on stderr and listed by [`World::inertia_repairs`].
+//!
 //! Frames and units: world z up, x forward, y left; the ground is the plane z = 0 (a 100 m
 //! square); SI units, angles in radians; poses are nalgebra `Isometry3<f64>` (Rapier's f32
 //! glam types stay inside this crate, so values carry f32 precision, ~1e-7 relative).

@@ -1,6 +1,9 @@
 //! Robot model, whole-body kinematics and strict-priority inverse kinematics.
 //!
-//! - [`Model`]: the static robot loaded from URDF (a tree of bodies on a floating base);
+//! - [`Model`]: the static robot loaded from URDF (a tree of bodies on a floating base), read
+//!   as Pinocchio reads it (`urdf_load`): visual-only elements ignored, movable mimic joints
+//!   locked at their reference, non-physical inertias listed rather than refused (the
+//!   kinematics use only masses and centres of mass), errors with file, line and element;
 //! - [`Data`]: per-evaluation scratch, so kinematics does not allocate;
 //! - [`RobotConfig`]: the frames, half-sitting posture and feet a controller needs;
 //! - [`builtin`]: the project's HRP-2-class humanoid.
