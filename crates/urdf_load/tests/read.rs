@@ -138,3 +138,40 @@ fn third_party_humanoids_read() {
     let (_, text) = data::urdf(data::ROMEO_LAAS_SMALL);
     assert!(urdf_rs::read_from_string(&text).is_err());
 }
+
+#[test]
+fn namespaced_and_foreign_elements_do_not_get_in_the_way() {
+    // xacro leftovers and elements of other namespaces, declared on the root or in place.
+    let text = format!(
+        r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:property name="p" value="1"/>
+  <link name="a">{INERTIAL}<xacro:foo/><n:bar xmlns:n="urn:n"><n:baz/></n:bar></link>
+  <link name="b">{INERTIAL}</link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><n:x xmlns:n="urn:n"/></joint>
+</robot>"#
+    );
+    let p = read(&text).expect("read");
+    assert_eq!(p.robot.links.len(), 2);
+    assert_eq!(p.robot.joints.len(), 1);
+    // An unbound prefix is an XML error, not a panic.
+    assert!(read("<robot name=\"r\"><q:link name=\"a\"/></robot>").is_err());
+}
+
+proptest::proptest! {
+    /// Cut anywhere, a URDF is an error or a robot, never a panic.
+    #[test]
+    fn truncated_or_cut_urdfs_never_panic(a in 0usize..600, len in 0usize..80) {
+        let text = format!(
+            r#"<robot name="r"><material name="m"><texture/></material><link name="a">{INERTIAL}<visual><geometry><box size="1 1 1"/></geometry></visual></link><link name="b">{INERTIAL}<collision><geometry><mesh filename="x.stl"/></geometry></collision></link><joint name="j" type="revolute"><parent link="a"/><child link="b"/><mimic joint="k"/></joint></robot>"#
+        );
+        let chars: Vec<char> = text.chars().collect();
+        let a = a.min(chars.len());
+        let b = (a + len).min(chars.len());
+        let cut: String = chars[..a].iter().chain(&chars[b..]).collect();
+        if let Ok(mut p) = read(&cut) {
+            proptest::prop_assert!(p.robot.links.len() <= 2 && p.robot.joints.len() <= 1);
+            let _ = urdf_load::lock_mimic_joints(&mut p.robot, Some(&p.places));
+            let _ = urdf_load::inertia_issues(&p.robot, Some(&p.places));
+        }
+    }
+}
