@@ -47,17 +47,28 @@ pub struct CockpitInfo<'a> {
 /// The body of `/cockpit.json`.
 pub fn cockpit_json(info: &CockpitInfo<'_>) -> Result<String, WebError> {
     let config = info.config;
-    let robot = urdf_rs::read_from_string(&config.robot.urdf)
-        .map_err(|e| WebError::Channel(format!("the robot's URDF: {e}")))?;
+    // With its visuals when urdf-rs reads them; a URDF whose visual elements it refuses (an
+    // empty texture: the model reads it without them, urdf_load) is drawn by its collisions.
+    let robot = match urdf_rs::read_from_string(&config.robot.urdf) {
+        Ok(r) => r,
+        Err(_) => {
+            urdf_load::read(&config.robot.urdf)
+                .map_err(|e| WebError::Channel(format!("the robot's URDF: {e}")))?
+                .robot
+        }
+    };
     let links: Vec<Value> = robot
         .links
         .iter()
-        .filter(|l| !l.visual.is_empty())
         .map(|l| {
-            let shapes: Vec<Value> =
-                l.visual.iter().flat_map(|v| visual_shapes(v, &robot.materials)).collect();
+            let shapes: Vec<Value> = if l.visual.is_empty() {
+                l.collision.iter().flat_map(collision_shapes).collect()
+            } else {
+                l.visual.iter().flat_map(|v| visual_shapes(v, &robot.materials)).collect()
+            };
             json!({"name": l.name, "shapes": shapes})
         })
+        .filter(|l| l["shapes"].as_array().is_some_and(|s| !s.is_empty()))
         .collect();
     let props: Vec<Value> = info
         .props
@@ -126,6 +137,17 @@ fn visual_shapes(v: &urdf_rs::Visual, materials: &[urdf_rs::Material]) -> Vec<Va
     }
 }
 
+/// A collision's shapes, drawn in the default grey (a link without visuals).
+fn collision_shapes(c: &urdf_rs::Collision) -> Vec<Value> {
+    let visual = urdf_rs::Visual {
+        name: None,
+        origin: c.origin.clone(),
+        geometry: c.geometry.clone(),
+        material: None,
+    };
+    visual_shapes(&visual, &[])
+}
+
 /// A visual's colour: its own, else its named material's, else a light grey.
 fn colour(m: Option<&urdf_rs::Material>, materials: &[urdf_rs::Material]) -> [f64; 4] {
     let named =
@@ -133,4 +155,52 @@ fn colour(m: Option<&urdf_rs::Material>, materials: &[urdf_rs::Material]) -> [f6
     m.and_then(|m| m.color.clone().or_else(|| named(&m.name)))
         .map(|c| c.rgba.0)
         .unwrap_or([0.75, 0.76, 0.78, 1.0])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn page(config: &Config) -> Value {
+        let info = CockpitInfo {
+            config,
+            world: "kinematic",
+            props: &[],
+            camera: &Camera::default(),
+            websocket: "ws://127.0.0.1:1",
+            watchdog_ms: 100.0,
+            mode: Mode::Live,
+        };
+        serde_json::from_str(&cockpit_json(&info).unwrap()).unwrap()
+    }
+
+    fn shapes(page: &Value) -> Vec<&Value> {
+        page["links"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|l| l["shapes"].as_array().unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn every_visual_is_sent_and_collisions_stand_in_when_visuals_cannot_be_read() {
+        let mut config = Config::builtin().unwrap();
+        let urdf = config.robot.urdf.clone();
+        let p = page(&config);
+        // Counted in the text: one shape a visual (hrp2c has no capsules or meshes).
+        assert_eq!(shapes(&p).len(), urdf.matches("<visual>").count());
+        assert_eq!(p["camera"]["fov_x"], json!(Camera::default().h_fov));
+        let body = &p["links"][0];
+        assert_eq!(body["name"], "BODY");
+        assert_eq!(body["shapes"][0]["size"], json!([0.18, 0.25, 0.215]));
+        assert_eq!(body["shapes"][0]["xyz"], json!([0.0, 0.0, 0.1825]));
+        // An empty <texture/> (urdf-rs refuses the file; the model reads it without visuals):
+        // the page draws the collisions instead.
+        config.robot.urdf = urdf.replacen("<color rgba=", "<texture/><color rgba=", 1);
+        assert!(urdf_rs::read_from_string(&config.robot.urdf).is_err());
+        let p = page(&config);
+        assert_eq!(shapes(&p).len(), urdf.matches("<collision>").count());
+        assert!(shapes(&p).iter().all(|s| s["rgba"] == json!([0.75, 0.76, 0.78, 1.0])));
+    }
 }
