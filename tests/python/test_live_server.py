@@ -70,7 +70,9 @@ def test_tf_and_state_arrive_at_their_rates_and_time_advances():
         async with FoxgloveClient.connect(run.ws_url) as fx:
             info = fx.server_info
             assert {"clientPublish", "time"} <= set(info["capabilities"]), info
-            assert {"/tf", STATE, "/live/health", "/scene"} <= set(fx.channels), fx.channels
+            # The advertisement follows serverInfo: wait for it (a timeout fails the test).
+            wanted = {"/tf", STATE, "/live/health", "/scene"}
+            await fx.wait_for(lambda: wanted <= set(fx.channels), 10, f"advertisement of {wanted}")
             await fx.subscribe("/tf", STATE)
             await fx.wait_for(lambda: fx.of(STATE) and fx.of("/tf"), 10, "first messages")
             await asyncio.sleep(0.5)
