@@ -196,7 +196,21 @@ fn serve(stream: TcpStream, site: &Site) -> std::io::Result<()> {
     }
     let mut stream = stream;
     stream.write_all(&out)?;
-    stream.flush()
+    stream.flush()?;
+    // A lingering close: closing with request bytes still unread makes the kernel send a
+    // reset, which can destroy the answer before the client reads it (seen on a loaded
+    // machine). Say we are done, then read what is left until the client closes.
+    stream.shutdown(std::net::Shutdown::Write)?;
+    stream.set_read_timeout(Some(Duration::from_millis(500)))?;
+    let mut rest = [0u8; 4096];
+    let mut left = MAX_HEAD;
+    while left > 0 {
+        match stream.read(&mut rest) {
+            Ok(0) | Err(_) => break,
+            Ok(n) => left = left.saturating_sub(n as u64),
+        }
+    }
+    Ok(())
 }
 
 const TEXT: &str = "text/plain; charset=utf-8";
