@@ -24,7 +24,8 @@ use super::WebError;
 /// The embedded files of `web/`: (name, contents), sorted by name.
 pub static FILES: &[(&str, &[u8])] = include!(concat!(env!("OUT_DIR"), "/web_files.rs"));
 
-/// Connections served at once; more are closed at once (a page loads about ten files).
+/// Connections served at once; more wait in the kernel's backlog (a page loads about ten
+/// files).
 const MAX_CONNECTIONS: usize = 32;
 /// Largest request head read (request line and headers).
 const MAX_HEAD: u64 = 16 * 1024;
@@ -62,10 +63,12 @@ impl PageServer {
                         std::thread::sleep(Duration::from_millis(1));
                         continue;
                     };
-                    if open.fetch_add(1, Ordering::AcqRel) >= MAX_CONNECTIONS {
-                        open.fetch_sub(1, Ordering::AcqRel);
-                        continue;
+                    // At the limit, wait for a slot (the kernel's backlog holds the others):
+                    // a connection dropped here would reach the browser as a reset.
+                    while open.load(Ordering::Acquire) >= MAX_CONNECTIONS {
+                        std::thread::sleep(Duration::from_millis(1));
                     }
+                    open.fetch_add(1, Ordering::AcqRel);
                     let (site, open) = (site.clone(), open.clone());
                     let spawned = std::thread::Builder::new()
                         .name("headsteer-page-conn".into())
@@ -296,8 +299,9 @@ mod tests {
         );
         assert!(get(a, &format!("POST / HTTP/1.1\r\n{host}\r\n")).starts_with("HTTP/1.1 405"));
         assert!(get(a, "garbage\r\n\r\n").starts_with("HTTP/1.1 400"));
-        // Connections dropped before a request, or reset: the server keeps serving.
-        for _ in 0..50 {
+        // Connections dropped before a request, more than the server serves at once: the
+        // server keeps serving, and the next request is answered, not reset.
+        for _ in 0..2 * MAX_CONNECTIONS {
             drop(TcpStream::connect(a).unwrap());
         }
         assert!(get(a, &format!("GET / HTTP/1.1\r\n{host}\r\n")).starts_with("HTTP/1.1 200"));
