@@ -387,14 +387,17 @@ pub fn run(
         )));
     }
     period_ns(&config)?;
-    let camera = SimulationSettings::for_config(&config).map(|s| s.camera).unwrap_or_default();
+    // The head camera's optics for the page, from the config's [simulation] (the kinematic
+    // world takes the defaults when that section does not read).
+    let sim_settings = SimulationSettings::for_config(&config);
+    let camera = sim_settings.as_ref().map(|s| s.camera.clone()).unwrap_or_default();
     match settings.world {
         World::Kinematic => {
             let runner = Runner::new(Controller::new(config)?, Kinematic);
             live_loop(runner, settings, &[], &camera, ready)
         }
         World::Rapier => {
-            let sim_settings = SimulationSettings::for_config(&config)?;
+            let sim_settings = sim_settings?;
             let scene = match &settings.scene {
                 Some(name) => scene_by_name(name)?,
                 None => Scene::empty(),

@@ -180,7 +180,6 @@ pub struct LiveServer {
 
 impl LiveServer {
     /// Starts the server on `addr` (port 0: any free port); page messages must carry `token`.
-    /// `extra` are live-only channels (topic, schema name, JSON schema) besides the health.
     pub fn start(addr: SocketAddr, token: &str, name: &str) -> Result<LiveServer, WebError> {
         let context = Context::new();
         let (tx, messages) = sync_channel(INPUT_QUEUE);
@@ -298,10 +297,22 @@ fn json_channel(
     schema: serde_json::Value,
 ) -> Result<Arc<RawChannel>, WebError> {
     let data = serde_json::to_vec(&schema).map_err(|e| WebError::Channel(e.to_string()))?;
+    raw_json_channel(context, topic, schema_name, data, BTreeMap::new())
+}
+
+/// A JSON channel with its JSON Schema given as bytes (the log's own, for the tap).
+fn raw_json_channel(
+    context: &Arc<Context>,
+    topic: &str,
+    schema_name: &str,
+    schema: Vec<u8>,
+    metadata: BTreeMap<String, String>,
+) -> Result<Arc<RawChannel>, WebError> {
     ChannelBuilder::new(topic)
         .context(context)
         .message_encoding("json")
-        .schema(Schema::new(schema_name, "jsonschema", data))
+        .schema(Schema::new(schema_name, "jsonschema", schema))
+        .metadata(metadata)
         .build_raw()
         .map_err(|e| WebError::Channel(format!("{topic}: {e}")))
 }
@@ -326,17 +337,13 @@ impl runlog::Tap for FoxgloveTap {
         schema: &[u8],
         metadata: &BTreeMap<String, String>,
     ) {
-        let built = ChannelBuilder::new(topic)
-            .context(&self.context)
-            .message_encoding("json")
-            .schema(Schema::new(schema_name, "jsonschema", schema.to_vec()))
-            .metadata(metadata.clone())
-            .build_raw();
+        let built =
+            raw_json_channel(&self.context, topic, schema_name, schema.to_vec(), metadata.clone());
         match built {
             Ok(c) => {
                 self.channels.insert(id, c);
             }
-            Err(e) => eprintln!("headsteer live: Foxglove channel {topic} not served: {e}"),
+            Err(e) => eprintln!("headsteer live: {e}: not served"),
         }
     }
 
