@@ -106,8 +106,9 @@ impl RobotModel {
         let urdf = std::fs::read_to_string(&path).map_err(|e| {
             errors::model(wbik::ModelError::Io { path: path.clone(), reason: e.to_string() })
         })?;
-        let model = Model::from_urdf_str(&urdf).map_err(errors::model)?;
+        let mut model = Model::from_urdf_str(&urdf).map_err(errors::model)?;
         if let Some(cfg) = &config {
+            cfg.add_frames(&mut model).map_err(errors::config)?;
             cfg.validate(&model).map_err(errors::config)?;
         }
         Ok(RobotModel::new(model, config, urdf))

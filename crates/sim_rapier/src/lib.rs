@@ -53,6 +53,7 @@
 pub mod camera;
 mod convert;
 mod error;
+mod gains;
 mod measurement;
 mod robot;
 mod scene;
@@ -61,6 +62,7 @@ mod world;
 
 pub use camera::{CameraSettings, CameraSettingsBuilder, Image};
 pub use error::SimError;
+pub use gains::{DerivedGains, JointLoad};
 pub use measurement::{Fall, FallReason, FootContact, Measurement};
 pub use scene::{Prop, PropKind, Scene, SceneBuilder};
 pub use settings::{GainRule, Gains, SimSettings, SimSettingsBuilder};

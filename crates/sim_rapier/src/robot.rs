@@ -465,6 +465,7 @@ impl RobotDesc {
         &self,
         world: &mut PhysicsWorld,
         settings: &SimSettings,
+        gains: &[Gains],
         q: &[f64],
         base: &Isometry3<f64>,
     ) -> Result<RobotHandles, SimError> {
@@ -526,7 +527,7 @@ impl RobotDesc {
         let mut impulse = vec![None; self.joints.len()];
         for &j in &self.build_order {
             let jd = &self.joints[j];
-            let g = settings.gains_for(&jd.name);
+            let g = gains[j];
             let mut b = GenericJointBuilder::new(if jd.axis == JointAxis::LinX {
                 JointAxesMask::LOCKED_PRISMATIC_AXES
             } else {

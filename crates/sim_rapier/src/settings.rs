@@ -3,6 +3,7 @@
 use serde::Deserialize;
 
 use crate::error::SimError;
+use crate::gains::DerivedGains;
 
 /// PD gains of one joint's position motor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,8 +66,11 @@ pub struct SimSettings {
     pub solver_iterations: usize,
     /// PD gains by joint-name prefix; the first matching rule wins.
     pub gain_rules: Vec<GainRule>,
-    /// Gains of joints that no rule matches.
+    /// Gains of joints that no rule matches (when `derived_gains` is `None`).
     pub default_gains: Gains,
+    /// Gains of joints that no rule matches derived from what each joint carries
+    /// ([`DerivedGains`]); `None`: they take `default_gains`.
+    pub derived_gains: Option<DerivedGains>,
     /// Coulomb friction coefficient of the ground, the props and the robot's colliders.
     pub friction: f64,
     /// Natural frequency of the contact constraints, Hz.
@@ -118,6 +122,7 @@ impl Default for SimSettings {
             solver_iterations: 3,
             gain_rules: default_gain_rules(),
             default_gains: Gains::new(1000.0, 30.0),
+            derived_gains: None,
             friction: 0.9,
             contact_frequency: 200.0,
             contact_damping_ratio: 1.0,
@@ -143,12 +148,29 @@ impl SimSettings {
         self.dt * self.substeps as f64
     }
 
-    /// The gains of joint `name`: the first rule whose prefix matches, else the default.
+    /// The gains of joint `name`: the first rule whose prefix matches, else the default
+    /// (which, with `derived_gains`, is only known in a world: see
+    /// [`crate::World::joint_gains`]).
     pub fn gains_for(&self, name: &str) -> Gains {
-        self.gain_rules
-            .iter()
-            .find(|r| name.starts_with(r.prefix.as_str()))
-            .map_or(self.default_gains, |r| r.gains)
+        self.rule_for(name).unwrap_or(self.default_gains)
+    }
+
+    /// The gains of the first rule matching `name`.
+    pub fn rule_for(&self, name: &str) -> Option<Gains> {
+        self.gain_rules.iter().find(|r| name.starts_with(r.prefix.as_str())).map(|r| r.gains)
+    }
+
+    /// Settings for a robot other than the built-in one: the defaults without hrp2c's gain
+    /// rules, split joints and foot links; the feet are `foot_links` and every joint's gains
+    /// are derived from the robot ([`DerivedGains::default`]).
+    pub fn for_robot(foot_links: [&str; 2]) -> SimSettings {
+        SimSettings {
+            gain_rules: Vec::new(),
+            derived_gains: Some(DerivedGains::default()),
+            feet: foot_links.map(str::to_string),
+            split_joints: Vec::new(),
+            ..SimSettings::default()
+        }
     }
 
     /// Checks every field's range.
@@ -207,17 +229,34 @@ impl SimSettings {
         if self.feet[0] == self.feet[1] {
             return bad(format!("the two feet are the same link '{}'", self.feet[0]));
         }
+        if let Some(d) = &self.derived_gains
+            && !d.is_valid()
+        {
+            return bad(format!("derived gains {d:?} must be finite and positive"));
+        }
         Ok(())
     }
 
-    /// Reads the optional `[simulation]` section of a robot config (TOML text) over the
-    /// defaults. Keys: `dt`, `substeps`, `solver_iterations`, `friction`,
+    /// Reads the optional `[simulation]` section of a robot config (TOML text) over
+    /// [`SimSettings::default`] (the built-in robot's). Keys: `dt`, `substeps`, `solver_iterations`, `friction`,
     /// `contact_frequency`, `contact_damping_ratio`, `fall_base_height`, `fall_tilt_deg`,
     /// `left_foot`, `right_foot`, `contact_force_threshold`, `default_gains = { k, d }`,
     /// `gains = [{ prefix, k, d }, ..]` (which replaces the default rules), `split_joints`,
-    /// `pgs_iterations` and `limit_margin`. Other sections are
-    /// ignored; unknown keys in `[simulation]` are errors.
+    /// `pgs_iterations`, `limit_margin` and `derived_gains = { frequency, max_sag_deg,
+    /// damping_ratio, min_stiffness }` (all optional). Other sections are ignored; unknown
+    /// keys in `[simulation]` are errors.
     pub fn from_toml_str(text: &str) -> Result<SimSettings, SimError> {
+        SimSettings::read_section(text, SimSettings::default())
+    }
+
+    /// Reads a robot config's `[simulation]` section over [`SimSettings::for_robot`]: a robot
+    /// needs no section at all. Without `gains` and `default_gains`, every joint's gains are
+    /// derived; with `gains` only, the joints they do not name are.
+    pub fn from_robot_toml(text: &str, foot_links: [&str; 2]) -> Result<SimSettings, SimError> {
+        SimSettings::read_section(text, SimSettings::for_robot(foot_links))
+    }
+
+    fn read_section(text: &str, defaults: SimSettings) -> Result<SimSettings, SimError> {
         #[derive(Deserialize)]
         struct File {
             simulation: Option<Section>,
@@ -234,6 +273,14 @@ impl SimSettings {
             prefix: String,
             k: f64,
             d: f64,
+        }
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct TomlDerived {
+            frequency: Option<f64>,
+            max_sag_deg: Option<f64>,
+            damping_ratio: Option<f64>,
+            min_stiffness: Option<f64>,
         }
         #[derive(Deserialize)]
         #[serde(deny_unknown_fields)]
@@ -254,11 +301,13 @@ impl SimSettings {
             split_joints: Option<Vec<String>>,
             pgs_iterations: Option<usize>,
             limit_margin: Option<f64>,
+            derived_gains: Option<TomlDerived>,
         }
         let file: File = toml::from_str(text)
             .map_err(|e| SimError::Settings(format!("[simulation] {}", toml_message(&e, text))))?;
-        let mut s = SimSettings::default();
+        let mut s = defaults;
         let Some(sec) = file.simulation else {
+            s.validate()?;
             return Ok(s);
         };
         macro_rules! take {
@@ -287,7 +336,23 @@ impl SimSettings {
             s.feet[1] = v;
         }
         if let Some(g) = sec.default_gains {
+            if sec.derived_gains.is_some() {
+                return Err(SimError::Settings(
+                    "[simulation] gives both default_gains and derived_gains: joints no rule \
+                     names take one or the other"
+                        .into(),
+                ));
+            }
             s.default_gains = Gains::new(g.k, g.d);
+            s.derived_gains = None;
+        }
+        if let Some(t) = sec.derived_gains {
+            let mut d = s.derived_gains.unwrap_or_default();
+            d.frequency = t.frequency.unwrap_or(d.frequency);
+            d.max_sag = t.max_sag_deg.map_or(d.max_sag, f64::to_radians);
+            d.damping_ratio = t.damping_ratio.unwrap_or(d.damping_ratio);
+            d.min_stiffness = t.min_stiffness.unwrap_or(d.min_stiffness);
+            s.derived_gains = Some(d);
         }
         if let Some(rules) = sec.gains {
             s.gain_rules = rules
@@ -337,9 +402,15 @@ impl SimSettingsBuilder {
         self.settings.gain_rules.clear();
         self
     }
-    /// Gains of joints that no rule matches.
+    /// Gains of joints that no rule matches (and no derived gains).
     pub fn default_gains(mut self, stiffness: f64, damping: f64) -> Self {
         self.settings.default_gains = Gains::new(stiffness, damping);
+        self.settings.derived_gains = None;
+        self
+    }
+    /// Joints that no rule matches get gains derived from the robot with `rule`.
+    pub fn derived_gains(mut self, rule: DerivedGains) -> Self {
+        self.settings.derived_gains = Some(rule);
         self
     }
     /// Friction coefficient of every collider.

@@ -14,6 +14,7 @@ use rapier3d::utils::OrthonormalBasis;
 use crate::camera::{self, CameraSettings, Image};
 use crate::convert::{to_iso, to_na, to_pose, to_vec};
 use crate::error::SimError;
+use crate::gains::joint_gains;
 use crate::measurement::{Fall, FallReason, FootContact, Measurement};
 use crate::robot::{self, JointHandle, RobotDesc, RobotHandles, TAG_GROUND, TAG_LINK, TAG_PROP};
 use crate::scene::Scene;
@@ -165,6 +166,8 @@ pub struct World {
     gains: Vec<Gains>,
     /// Body index of each foot, `[left, right]` (the order of `zmp_preview::Foot::index`).
     foot_body: [usize; 2],
+    /// Frames added by [`World::add_frame`]: name, body, placement on the body.
+    frames: Vec<(String, usize, Isometry3<f64>)>,
     ground: ColliderHandle,
     scene: Scene,
     props: Vec<ColliderHandle>,
@@ -276,14 +279,14 @@ impl World {
             props.push(physics.colliders.insert_with_parent(c, scene_body, &mut physics.bodies));
         }
 
-        let robot = desc.build(&mut physics, &settings, &q, base_pose)?;
+        let gains = joint_gains(&desc, &settings, &q, base_pose, &foot_body);
+        let robot = desc.build(&mut physics, &settings, &gains, &q, base_pose)?;
         // A step of zero length registers the bodies, and computes the contacts and the
         // scene-query tree of the initial state; no time passes, nothing moves.
         physics.integration_parameters.dt = 0.0;
         physics.step();
         physics.integration_parameters.dt = settings.dt as f32;
 
-        let gains = joint_names.iter().map(|n| settings.gains_for(n)).collect();
         let n = joint_names.len();
         let mut world = World {
             physics,
@@ -295,6 +298,7 @@ impl World {
             command: q,
             gains,
             foot_body,
+            frames: Vec::new(),
             ground,
             scene: scene.clone(),
             props,
@@ -473,17 +477,45 @@ impl World {
             .collect()
     }
 
-    /// Pose of link `name` (any URDF link, fixed ones included), world frame.
+    /// Pose of link `name` (any URDF link, fixed ones included, or a frame added by
+    /// [`World::add_frame`]), world frame.
     pub fn link_pose(&self, name: &str) -> Result<Isometry3<f64>, SimError> {
-        let i = self
-            .desc
-            .link_names
+        let (body, placement) = self.locate(name)?;
+        Ok(to_iso(self.physics.bodies[self.robot.bodies[body]].position()) * placement)
+    }
+
+    /// Adds frame `name` fixed to link `link` at `placement` (in the link's frame): the sole
+    /// or camera frame a config defines on a URDF that lacks it. Known to
+    /// [`World::link_pose`], [`World::render_link`] and [`World::camera_snapshot`].
+    pub fn add_frame(
+        &mut self,
+        name: &str,
+        link: &str,
+        placement: Isometry3<f64>,
+    ) -> Result<(), SimError> {
+        if self.locate(name).is_ok() {
+            return Err(SimError::Settings(format!("a link or frame '{name}' already exists")));
+        }
+        let (body, on) = self.locate(link)?;
+        self.frames.push((name.to_string(), body, on * placement));
+        Ok(())
+    }
+
+    /// The body carrying link or frame `name`, and its placement on that body.
+    fn locate(&self, name: &str) -> Result<(usize, Isometry3<f64>), SimError> {
+        if let Some(i) = self.desc.link_names.iter().position(|l| l == name) {
+            return Ok((self.desc.link_body[i], self.desc.link_in_body[i]));
+        }
+        self.frames
             .iter()
-            .position(|l| l == name)
-            .ok_or_else(|| SimError::UnknownLink(name.into()))?;
-        let body =
-            to_iso(self.physics.bodies[self.robot.bodies[self.desc.link_body[i]]].position());
-        Ok(body * self.desc.link_in_body[i])
+            .find(|(n, _, _)| n == name)
+            .map(|(_, b, p)| (*b, *p))
+            .ok_or_else(|| SimError::UnknownLink(name.into()))
+    }
+
+    /// Each joint's PD gains (world order), as [`SimSettings`] gave or derived them.
+    pub fn joint_gains(&self) -> &[Gains] {
+        &self.gains
     }
 
     /// Whether prop `prop` would be seen by a camera at `camera` (x forward, y left, z up):
@@ -566,13 +598,7 @@ impl World {
         settings: &CameraSettings,
         image: &mut Image,
     ) -> Result<(), SimError> {
-        let i = self
-            .desc
-            .link_names
-            .iter()
-            .position(|l| l == link)
-            .ok_or_else(|| SimError::UnknownLink(link.into()))?;
-        let body = self.robot.bodies[self.desc.link_body[i]];
+        let body = self.robot.bodies[self.locate(link)?.0];
         let pose = self.link_pose(link)?;
         self.render_excluding(&pose, settings, Some(body), image)
     }
@@ -618,13 +644,7 @@ impl World {
     /// as [`World::render_link`]): a [`CameraSnapshot`] renders on another thread while the
     /// world steps on. Cheap: the shapes are shared, not copied.
     pub fn camera_snapshot(&self, link: &str) -> Result<CameraSnapshot, SimError> {
-        let i = self
-            .desc
-            .link_names
-            .iter()
-            .position(|l| l == link)
-            .ok_or_else(|| SimError::UnknownLink(link.into()))?;
-        let own = self.robot.bodies[self.desc.link_body[i]];
+        let own = self.robot.bodies[self.locate(link)?.0];
         let colliders = self
             .physics
             .colliders

@@ -147,7 +147,10 @@ impl RapierPlant {
         let names: Vec<String> = robot.model.joint_names().map(str::to_string).collect();
         let initial: BTreeMap<String, f64> = names.iter().cloned().zip(q.iter().copied()).collect();
         let urdf = world_urdf.unwrap_or(&robot.urdf);
-        let world = World::new(Urdf::Text(urdf), settings, &initial, base, scene)?;
+        let mut world = World::new(Urdf::Text(urdf), settings, &initial, base, scene)?;
+        for (name, (_, offset)) in &robot.config.added_frames {
+            world.add_frame(name, &offset.link, offset.pose())?;
+        }
         let to_world =
             names.iter().map(|n| world.joint_index(n)).collect::<Result<Vec<usize>, _>>()?;
         let frames = &robot.config.frames;

@@ -41,9 +41,14 @@ impl Default for SimulationSettings {
 
 impl SimulationSettings {
     /// The defaults for a robot config: the world's settings from its `[simulation]` section
-    /// (over [`SimSettings::default`]), the rest as [`SimulationSettings::default`].
+    /// over [`SimSettings::for_robot`] (the feet are the links carrying the config's sole
+    /// frames; gains the section does not give are derived from the robot), the rest as
+    /// [`SimulationSettings::default`].
     pub fn for_config(config: &Config) -> Result<SimulationSettings, SimulationError> {
-        let world = SimSettings::from_toml_str(&config.robot.config.source)?;
+        let c = &config.robot.config;
+        let left = c.frame_on_link(&c.frames.left_sole).0;
+        let right = c.frame_on_link(&c.frames.right_sole).0;
+        let world = SimSettings::from_robot_toml(&c.source, [&left, &right])?;
         Ok(SimulationSettings { world, ..SimulationSettings::default() })
     }
 

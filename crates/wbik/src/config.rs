@@ -12,9 +12,9 @@ use crate::error::{ModelError, toml_message, toml_place};
 use crate::kinematics::Data;
 use crate::model::{FrameId, Model, Pose};
 
-/// Link names of the frames a head-steering controller needs.
-#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// Names of the frames a head-steering controller needs: URDF links, or frames the config
+/// adds to a link (see [`FrameOffset`]), which are then named by their key (`left_sole`).
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FrameNames {
     /// The floating base link (the URDF root).
     pub base: String,
@@ -30,6 +30,84 @@ pub struct FrameNames {
     pub left_sole: String,
     /// Right sole frame.
     pub right_sole: String,
+}
+
+/// A `[frames]` entry that is not a link of the URDF but a frame fixed to one:
+/// `left_sole = { link = "left_ankle_roll_link", xyz = [0.04, 0, -0.037], rpy = [0, 0, 0] }`.
+/// `xyz` (m) and `rpy` (rad, the URDF's roll-pitch-yaw) place it in the link's frame; both
+/// default to zero. The frame is named by its key unless `name` is given (when the URDF
+/// already has a link of the key's name).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameOffset {
+    /// The URDF link the frame is fixed to.
+    pub link: String,
+    /// The frame's name; `None`: its `[frames]` key.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Position in the link's frame, m.
+    #[serde(default)]
+    pub xyz: [f64; 3],
+    /// Orientation in the link's frame: roll, pitch, yaw (rad), `Rz(yaw) Ry(pitch) Rx(roll)`.
+    #[serde(default)]
+    pub rpy: [f64; 3],
+}
+
+impl FrameOffset {
+    /// The frame in its link's frame.
+    pub fn pose(&self) -> Pose {
+        let [x, y, z] = self.xyz;
+        let [r, p, w] = self.rpy;
+        Pose::from_parts(
+            nalgebra::Translation3::new(x, y, z),
+            nalgebra::UnitQuaternion::from_euler_angles(r, p, w),
+        )
+    }
+}
+
+/// One `[frames]` value: a link name or a [`FrameOffset`] table.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged, expecting = "a link name or a table { link, xyz, rpy }")]
+enum FrameEntry {
+    Link(String),
+    Offset(FrameOffset),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFrames {
+    base: FrameEntry,
+    waist: FrameEntry,
+    chest: FrameEntry,
+    head: FrameEntry,
+    head_camera: FrameEntry,
+    left_sole: FrameEntry,
+    right_sole: FrameEntry,
+}
+
+impl RawFrames {
+    /// The names, and the added frames by key.
+    fn resolve(self) -> (FrameNames, BTreeMap<String, (String, FrameOffset)>) {
+        let mut added = BTreeMap::new();
+        let mut name = |key: &str, e: FrameEntry| match e {
+            FrameEntry::Link(l) => l,
+            FrameEntry::Offset(o) => {
+                let name = o.name.clone().unwrap_or_else(|| key.to_string());
+                added.insert(name.clone(), (key.to_string(), o));
+                name
+            }
+        };
+        let names = FrameNames {
+            base: name("base", self.base),
+            waist: name("waist", self.waist),
+            chest: name("chest", self.chest),
+            head: name("head", self.head),
+            head_camera: name("head_camera", self.head_camera),
+            left_sole: name("left_sole", self.left_sole),
+            right_sole: name("right_sole", self.right_sole),
+        };
+        (names, added)
+    }
 }
 
 /// Sole rectangle, centred on the sole frame.
@@ -57,7 +135,7 @@ pub struct IkLimitDeg {
 struct RawConfig {
     name: String,
     urdf: PathBuf,
-    frames: FrameNames,
+    frames: RawFrames,
     #[serde(default)]
     half_sitting: BTreeMap<String, f64>,
     #[serde(default)]
@@ -74,6 +152,9 @@ pub struct RobotConfig {
     pub urdf: PathBuf,
     /// The frames the controller uses.
     pub frames: FrameNames,
+    /// The frames the config adds to links, by frame name: the `[frames]` key it came from
+    /// and where it is.
+    pub added_frames: BTreeMap<String, (String, FrameOffset)>,
     /// Half-sitting joint angles by joint name, degrees (joints not listed are 0).
     pub half_sitting_deg: BTreeMap<String, f64>,
     /// Joint position limits the IK keeps, tighter than the URDF's, by joint name:
@@ -94,6 +175,13 @@ impl RobotConfig {
             Some(d) if raw.urdf.is_relative() => d.join(&raw.urdf),
             _ => raw.urdf,
         };
+        let (frames, added_frames) = raw.frames.resolve();
+        if let Some((k, _)) =
+            added_frames.values().find(|(_, o)| !o.xyz.iter().chain(&o.rpy).all(|v| v.is_finite()))
+        {
+            return Err(ModelError::Config(format!("frames.{k}: xyz and rpy must be finite"))
+                .at(toml_place(text, &["frames", k])));
+        }
         let f = raw.feet;
         if !(f.length.is_finite() && f.width.is_finite() && f.length > 0.0 && f.width > 0.0) {
             return Err(ModelError::Config("feet length and width must be positive".into())
@@ -116,7 +204,8 @@ impl RobotConfig {
         Ok(RobotConfig {
             name: raw.name,
             urdf,
-            frames: raw.frames,
+            frames,
+            added_frames,
             half_sitting_deg: raw.half_sitting,
             ik_limits_deg: raw.ik_limits,
             feet: raw.feet,
@@ -137,8 +226,38 @@ impl RobotConfig {
         toml_place(&self.source, path)
     }
 
-    /// Checks the config against a model: frames exist, the base frame is the root, and the
-    /// half-sitting joints exist and lie within their limits. Errors name the key's line.
+    /// Adds the config's own frames ([`RobotConfig::added_frames`]) to `model`. Errors name
+    /// the key's line: an unknown link, or a name a link already has.
+    pub fn add_frames(&self, model: &mut Model) -> Result<(), ModelError> {
+        for (name, (key, o)) in &self.added_frames {
+            let at = || self.place(&["frames", key]);
+            let on = model.frame_id(&o.link).map_err(|_| {
+                ModelError::Config(format!("frames.{key}: '{}' is not a link of the URDF", o.link))
+                    .at(at())
+            })?;
+            model.add_frame(name, on, o.pose()).map_err(|_| {
+                ModelError::Config(format!(
+                    "frames.{key}: the URDF already has a link '{name}': name that link instead, \
+                     or give the frame another name (`name = \"...\"`)"
+                ))
+                .at(at())
+            })?;
+        }
+        Ok(())
+    }
+
+    /// Where frame `name` is on the URDF: its link and its pose in that link's frame
+    /// (identity for a link). For worlds that know links only.
+    pub fn frame_on_link(&self, name: &str) -> (String, Pose) {
+        match self.added_frames.get(name) {
+            Some((_, o)) => (o.link.clone(), o.pose()),
+            None => (name.to_string(), Pose::identity()),
+        }
+    }
+
+    /// Checks the config against a model (with [`RobotConfig::add_frames`] applied): frames
+    /// exist, the base frame is the root, and the half-sitting joints exist and lie within
+    /// their limits. Errors name the key's line.
     pub fn validate(&self, model: &Model) -> Result<(), ModelError> {
         let f = &self.frames;
         for (key, name) in [
@@ -292,14 +411,16 @@ impl Robot {
         config: RobotConfig,
         config_path: &Path,
     ) -> Result<Robot, ModelError> {
-        let model = Model::from_urdf_str(urdf).map_err(|e| e.in_file(urdf_path))?;
+        let mut model = Model::from_urdf_str(urdf).map_err(|e| e.in_file(urdf_path))?;
+        config.add_frames(&mut model).map_err(|e| e.in_file(config_path))?;
         config.validate(&model).map_err(|e| e.in_file(config_path))?;
         Ok(Robot { model, config, urdf: urdf.to_string() })
     }
 
     /// Builds a robot from URDF text and a parsed config.
     pub fn from_parts(urdf: &str, config: RobotConfig) -> Result<Robot, ModelError> {
-        let model = Model::from_urdf_str(urdf)?;
+        let mut model = Model::from_urdf_str(urdf)?;
+        config.add_frames(&mut model)?;
         config.validate(&model)?;
         Ok(Robot { model, config, urdf: urdf.to_string() })
     }

@@ -18,7 +18,7 @@ mod model;
 pub mod builtin;
 pub mod ik;
 
-pub use config::{FeetConfig, FrameNames, IkLimitDeg, Robot, RobotConfig};
+pub use config::{FeetConfig, FrameNames, FrameOffset, IkLimitDeg, Robot, RobotConfig};
 pub use error::{ModelError, Place, line_column, toml_message, toml_place};
 pub use kinematics::Data;
 pub use model::{Body, Frame, FrameId, Joint, JointKind, JointLimits, Model, Pose};

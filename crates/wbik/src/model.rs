@@ -71,10 +71,11 @@ pub struct Body {
     pub inertia: Matrix3<f64>,
 }
 
-/// A named frame: every URDF link is one, placed rigidly on a body.
+/// A named frame: every URDF link is one (and frames added by [`Model::add_frame`]), placed
+/// rigidly on a body.
 #[derive(Debug, Clone)]
 pub struct Frame {
-    /// URDF link name.
+    /// URDF link name (or the added frame's name).
     pub name: String,
     /// Body the frame is attached to.
     pub body: usize,
@@ -418,7 +419,7 @@ impl Model {
         &self.bodies
     }
 
-    /// Every frame (one per URDF link), in URDF order.
+    /// Every frame: one per URDF link in URDF order, then the added ones.
     pub fn frames(&self) -> &[Frame] {
         &self.frames
     }
@@ -429,6 +430,36 @@ impl Model {
             .get(name)
             .map(|&i| FrameId(i))
             .ok_or_else(|| ModelError::UnknownFrame(name.to_string()))
+    }
+
+    /// Adds frame `name` fixed to frame `on` at `placement` (in `on`'s frame), as Pinocchio's
+    /// `addFrame`: the sole, head or camera frame a URDF lacks, without editing the URDF.
+    pub fn add_frame(
+        &mut self,
+        name: &str,
+        on: FrameId,
+        placement: Pose,
+    ) -> Result<FrameId, ModelError> {
+        if self.frame_lookup.contains_key(name) {
+            return Err(ModelError::Config(format!("a frame named '{name}' already exists")));
+        }
+        let parent = self
+            .frames
+            .get(on.0)
+            .ok_or_else(|| ModelError::UnknownFrame(format!("frame #{}", on.0)))?;
+        if !(placement.translation.vector.iter().all(|v| v.is_finite())
+            && placement.rotation.coords.iter().all(|v| v.is_finite()))
+        {
+            return Err(ModelError::NonFinite(format!("placement of frame '{name}'")));
+        }
+        let frame = Frame {
+            name: name.to_string(),
+            body: parent.body,
+            placement: parent.placement * placement,
+        };
+        self.frame_lookup.insert(name.to_string(), self.frames.len());
+        self.frames.push(frame);
+        Ok(FrameId(self.frames.len() - 1))
     }
 
     /// Looks an actuated joint up by name; returns its index in q.
