@@ -76,6 +76,10 @@ enum Cmd {
         /// Record the run into this MCAP file (opens in Foxglove; `headsteer replay` checks it).
         #[arg(long, value_name = "FILE.mcap")]
         log: Option<PathBuf>,
+        /// Exit with status 1 when a pass mark is not met or the robot fell (the report is
+        /// printed either way; the failed marks are named on stderr).
+        #[arg(long)]
+        check: bool,
         /// Also record the head camera's image (160 × 120 at 10 Hz of sim time, ray cast in
         /// the Rapier world) as `/camera/head/image` and `/camera/head/calibration`.
         #[arg(long, requires = "log")]
@@ -286,7 +290,7 @@ fn run_one(
 
 fn table(rows: &[Summary]) {
     println!(
-        "{:<20} {:>7} {:>6} {:>9} {:>9} {:>9} {:>11} {:>11} {:>6} {:>5} {:>7}",
+        "{:<20} {:>7} {:>6} {:>9} {:>9} {:>9} {:>11} {:>11} {:>6} {:>5} {:>7} {:>6}",
         "scenario",
         "time s",
         "steps",
@@ -297,7 +301,8 @@ fn table(rows: &[Summary]) {
         "CoP margin",
         "limits",
         "fell",
-        "object"
+        "object",
+        "passed"
     );
     for s in rows {
         let cop = s.min_cop_margin_m.map_or("-".to_string(), |m| format!("{m:.3}"));
@@ -307,7 +312,7 @@ fn table(rows: &[Summary]) {
             None => "-",
         };
         println!(
-            "{:<20} {:>7.1} {:>6} {:>9.1} {:>9.3} {:>9.3} {:>11.3} {:>11} {:>6} {:>5} {:>7}",
+            "{:<20} {:>7.1} {:>6} {:>9.1} {:>9.3} {:>9.3} {:>11.3} {:>11} {:>6} {:>5} {:>7} {:>6}",
             s.scenario,
             s.duration_s,
             s.steps,
@@ -318,7 +323,8 @@ fn table(rows: &[Summary]) {
             cop,
             s.joint_limit_violations,
             if s.fell { "yes" } else { "no" },
-            object
+            object,
+            if s.passed { "yes" } else { "NO" }
         );
     }
 }
@@ -804,8 +810,8 @@ fn main() -> ExitCode {
         Some(Cmd::Model { robot }) => {
             load_config(&robot).and_then(|c| model_summary(&c).map_err(Into::into))
         }
-        Some(Cmd::Run { scenario, world, robot, json, events, log, camera }) => load_config(&robot)
-            .and_then(|config| {
+        Some(Cmd::Run { scenario, world, robot, json, events, log, check, camera }) => {
+            load_config(&robot).and_then(|config| {
                 let scenario = load_scenario(&scenario)?;
                 let bar = progress_bar(&scenario.name);
                 let camera = camera.then(ImageSettings::default);
@@ -836,10 +842,31 @@ fn main() -> ExitCode {
                         .map_err(|e| ControllerError::Scenario(e.to_string()))?;
                     println!("{text}");
                 } else {
-                    table(&[summary]);
+                    table(&[summary.clone()]);
+                }
+                if check && !summary.passed {
+                    let failed: Vec<String> = summary
+                        .pass_marks
+                        .iter()
+                        .filter(|m| !m.passed)
+                        .map(|m| format!("{} = {} (goal {})", m.name, m.value, m.goal))
+                        .collect();
+                    let fall = summary.fall_reason.as_deref().map_or(String::new(), |r| {
+                        format!(
+                            "; fell at {:.3} s: {r}",
+                            summary.fall_time_s.unwrap_or(summary.duration_s)
+                        )
+                    });
+                    return Err(format!(
+                        "{}: pass marks not met: {}{fall}",
+                        summary.scenario,
+                        if failed.is_empty() { "-".to_string() } else { failed.join(", ") }
+                    )
+                    .into());
                 }
                 Ok(())
-            }),
+            })
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

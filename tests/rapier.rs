@@ -40,6 +40,10 @@ fn common(s: &Summary) {
     assert_eq!(s.refused_commands, 0);
     // Feet on the ground hold: at most 5 mm of slip between two ticks.
     assert!(s.max_support_slip_m < 5e-3, "a supporting foot slid {} m", s.max_support_slip_m);
+    // The run judged itself by the same marks (controller::marks), a foot always down.
+    assert!(s.passed, "{:#?}", s.pass_marks);
+    assert_eq!(s.no_contact_ticks, 0);
+    assert!(s.pass_marks.iter().any(|m| m.name == "cop_margin_m"));
 }
 
 #[test]

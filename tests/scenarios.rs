@@ -26,6 +26,9 @@ fn common(s: &Summary) {
     assert!(s.max_support_slip_m < 1e-6, "a supporting foot slid {} m", s.max_support_slip_m);
     assert_eq!(s.failures, 0);
     assert_eq!(s.refused_commands, 0);
+    // The run judged itself by the same marks (controller::marks).
+    assert!(s.passed, "{:#?}", s.pass_marks);
+    assert!(s.pass_marks.len() >= 2 && s.fall_reason.is_none() && s.no_contact_ticks == 0);
 }
 
 #[test]

@@ -7,6 +7,7 @@ use wbik::Pose;
 use zmp_preview::{Feet, Foot, FootPose, SupportPhase, wrap_angle};
 
 use crate::config::Config;
+use crate::marks::{Judged, PassMark, pass_marks};
 use crate::plant::Observation;
 use crate::runner::{Observer, ObserverError, Tick};
 use crate::state::State;
@@ -55,12 +56,17 @@ pub struct Summary {
     pub fell: bool,
     /// When the world detected the fall (s); `None` without a fall or in the kinematic world.
     pub fall_time_s: Option<f64>,
+    /// What the world saw fall, in words (e.g. `link 'CHEST_LINK1' touched the ground`);
+    /// `None` without a fall. In the kinematic world: the ZMP leaving the support polygon.
+    pub fall_reason: Option<String>,
     /// Smallest distance of the measured centre of pressure inside the support polygon of the
-    /// feet in contact over the run, at every control tick (m; negative if it ever left it,
-    /// or no foot was on the ground). `None` in the kinematic world (nothing is measured).
+    /// feet in contact over the run, at the control ticks with a foot on the ground (m;
+    /// negative if it ever left it). `None` in the kinematic world (nothing is measured).
     pub min_cop_margin_m: Option<f64>,
     /// When the smallest CoP margin occurred (s); `None` in the kinematic world.
     pub min_cop_margin_time_s: Option<f64>,
+    /// Measured ticks at which no foot was on the ground (no support polygon, no CoP margin).
+    pub no_contact_ticks: u64,
     /// Whether the scenario's object became visible to the head camera at some tick (Rapier
     /// world, in a scene with an object); `None` otherwise.
     pub object_visible: Option<bool>,
@@ -72,6 +78,10 @@ pub struct Summary {
     pub refused_commands: u64,
     /// Ticks whose IK or stepper failed (configuration kept).
     pub failures: u64,
+    /// The scenario's pass marks ([`crate::marks`]), judged at the end of the run.
+    pub pass_marks: Vec<PassMark>,
+    /// Every pass mark met (never by a robot that fell).
+    pub passed: bool,
 }
 
 /// What the recorder keeps of the previous tick.
@@ -133,13 +143,17 @@ impl Recorder {
                 max_support_slip_m: 0.0,
                 fell: false,
                 fall_time_s: None,
+                fall_reason: None,
                 min_cop_margin_m: None,
                 min_cop_margin_time_s: None,
+                no_contact_ticks: 0,
                 object_visible: None,
                 object_visible_at_start: None,
                 object_first_seen_s: None,
                 refused_commands: 0,
                 failures: 0,
+                pass_marks: Vec::new(),
+                passed: false,
             },
             last: Previous { base: s.base, steps: s.steps, feet: s.feet, support: s.support },
             last_touchdown: s.tick,
@@ -155,20 +169,44 @@ impl Recorder {
         rec
     }
 
-    /// The summary so far.
+    /// The summary so far (its pass marks not yet judged: [`Recorder::finish`]).
     pub fn summary(&self) -> &Summary {
         &self.summary
     }
 
+    /// The summary with its pass marks judged.
+    pub fn finish(mut self) -> Summary {
+        let m = &self.summary;
+        let marks = pass_marks(&Judged {
+            scenario: &m.scenario,
+            measured: !self.kinematic,
+            fell: m.fell,
+            com_height_start_m: m.com_height_start_m,
+            steps: m.steps,
+            turned_deg: m.turned_rad.to_degrees(),
+            walked_m: m.base_displacement_m,
+            com_drop_m: m.com_height_drop_m,
+            min_cop_margin_m: m.min_cop_margin_m,
+            no_contact_ticks: m.no_contact_ticks,
+            object_visible: m.object_visible,
+        });
+        self.summary.passed = marks.iter().all(|k| k.passed);
+        self.summary.pass_marks = marks;
+        self.summary
+    }
+
     fn visit_measured(&mut self, o: &Observation) {
         let m = &mut self.summary;
-        if m.min_cop_margin_m.is_none_or(|worst| o.cop_margin < worst) {
+        if o.support_polygon.is_none() || !o.cop_margin.is_finite() {
+            m.no_contact_ticks += 1;
+        } else if m.min_cop_margin_m.is_none_or(|worst| o.cop_margin < worst) {
             m.min_cop_margin_m = Some(o.cop_margin);
             m.min_cop_margin_time_s = Some(o.time);
         }
         if let Some(f) = &o.fall {
             m.fell = true;
             m.fall_time_s.get_or_insert(f.time);
+            m.fall_reason.get_or_insert_with(|| f.reason.clone());
         }
     }
 
@@ -214,8 +252,9 @@ impl Recorder {
             m.min_zmp_margin_m = margin;
             m.min_zmp_margin_time_s = s.time;
         }
-        if self.kinematic {
-            m.fell |= margin < 0.0;
+        if self.kinematic && margin < 0.0 && !m.fell {
+            m.fell = true;
+            m.fall_reason = Some(format!("the ZMP left the support polygon at {:.3} s", s.time));
         }
         if s.q.iter().zip(&self.limits).any(|(q, (lo, hi))| q < lo || q > hi) {
             m.joint_limit_violations += 1;

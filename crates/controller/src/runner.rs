@@ -165,7 +165,7 @@ impl<P: Plant> Runner<P> {
         }
         self.run(commands, &mut all)?;
         drop(all);
-        Ok(rec.summary().clone())
+        Ok(rec.finish())
     }
 
     /// The last tick (or the start).
