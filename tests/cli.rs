@@ -332,3 +332,31 @@ fn view_and_live_servers_report_bad_input_in_one_line() {
     assert!(err.contains("rapier"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn run_check_exits_1_when_a_pass_mark_fails() {
+    // The built-in scenario passes: exit 0, `passed` and its marks in the JSON.
+    let out = headsteer(&["run", "--scenario", "look-under-table", "--json", "--check"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["passed"], true);
+    let marks = v["pass_marks"].as_array().unwrap();
+    assert!(marks.iter().any(|m| m["name"] == "com_drop_m" && m["passed"] == true), "{marks:?}");
+    assert!(v["fall_reason"].is_null());
+    // A script named like the turn that never turns: judged by the turn's marks, it fails.
+    let dir = std::env::temp_dir().join(format!("headsteer-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let script = dir.join("turn-on-spot.csv");
+    std::fs::write(&script, "0.0, 0, 0, 0, 0, 0, 0\n2.0, 0, 0, 0, 0, 0, 0\n").unwrap();
+    let path = script.to_str().unwrap();
+    let out = headsteer(&["run", "--scenario", path, "--json", "--check"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("pass marks not met: turned_deg = 0"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    // The report is printed all the same; without --check the exit is 0.
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["passed"], false);
+    assert!(headsteer(&["run", "--scenario", path]).status.success());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
