@@ -195,6 +195,7 @@ impl Config {
     pub fn from_robot(robot: Robot) -> Result<Config, ControllerError> {
         let text = &robot.config.source;
         let stepping = StepperParams::from_toml_str(text)?;
+        crate::fit::check_stepping(&robot, &stepping, text)?;
         let sections: Sections = toml::from_str(text)
             .map_err(|e| ControllerError::Config(wbik::toml_message(&e, text)))?;
         let controller = sections.controller.unwrap_or_default();

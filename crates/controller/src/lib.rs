@@ -19,6 +19,7 @@ mod command;
 mod config;
 mod controller;
 mod error;
+pub mod fit;
 pub mod marks;
 mod plant;
 pub mod random;
