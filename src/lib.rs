@@ -13,6 +13,7 @@ pub mod mouse;
 pub mod offload;
 pub mod plot;
 pub mod replay;
+pub mod robot_init;
 mod run;
 pub mod web;
 pub mod words;

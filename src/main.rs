@@ -46,12 +46,23 @@ struct Cli {
 
 #[derive(clap::Args, Clone)]
 struct RobotArgs {
-    /// A robot URDF (with --config); default: the built-in HRP-2-class humanoid.
+    /// A robot URDF; without --config, its config is guessed (`headsteer robot init`);
+    /// default: the built-in HRP-2-class humanoid.
     #[arg(long)]
     model: Option<PathBuf>,
     /// The robot config TOML (its `urdf` entry is used unless --model is given).
     #[arg(long)]
     config: Option<PathBuf>,
+}
+
+#[derive(Subcommand)]
+enum RobotCmd {
+    /// Guess a commented config (frames, half-sitting, feet, knees, stepping scaled from the
+    /// paper's HRP-2) from an unmodified URDF and print it; notes go to stderr.
+    Init {
+        /// The robot's URDF.
+        urdf: PathBuf,
+    },
 }
 
 #[derive(Subcommand)]
@@ -159,6 +170,11 @@ enum Cmd {
         #[command(flatten)]
         robot: RobotArgs,
     },
+    /// Robot configs: `headsteer robot init ROBOT.urdf > robot.toml`.
+    Robot {
+        #[command(subcommand)]
+        cmd: RobotCmd,
+    },
     /// Steer live: the controller every 5 ms in real time, input on <prefix>/input (from
     /// `headsteer mouse` or any iceoryx2 publisher), state on <prefix>/state. Stops on Ctrl-C,
     /// SIGTERM or after --duration and reports late ticks (docs/live.md).
@@ -217,6 +233,20 @@ enum Cmd {
     },
 }
 
+/// The config `headsteer robot init` guesses for `urdf`, loaded, and its notes.
+fn guessed_config(urdf: &Path) -> CliResult<(Config, Vec<String>)> {
+    let text = std::fs::read_to_string(urdf).map_err(|e| format!("{}: {e}", urdf.display()))?;
+    let name = urdf.file_name().map_or("robot.urdf".into(), |n| n.to_string_lossy().to_string());
+    let guess = headsteer::robot_init::guess(&text, &name)
+        .map_err(|e| format!("{}: {e}", urdf.display()))?;
+    let config = headsteer::wbik::RobotConfig::from_toml_str(&guess.toml, urdf.parent())
+        .and_then(|c| headsteer::wbik::Robot::from_parts(&text, c))
+        .map_err(|e| format!("{}: the guessed config: {e}", urdf.display()))?;
+    let config = Config::from_robot(config)
+        .map_err(|e| format!("{}: the guessed config: {e}", urdf.display()))?;
+    Ok((config, guess.notes))
+}
+
 /// The robot config of `--model`/`--config`, every section checked now, whichever world
 /// runs it: the Rapier world's `[simulation]` too.
 fn load_config(robot: &RobotArgs) -> CliResult<Config> {
@@ -224,12 +254,14 @@ fn load_config(robot: &RobotArgs) -> CliResult<Config> {
         (Some(urdf), Some(cfg)) => Config::load_with_urdf(urdf, cfg)?,
         (None, Some(cfg)) => Config::load(cfg)?,
         (Some(urdf), None) => {
-            return Err(format!(
-                "--model {} needs --config TOML (the robot config: frames, half-sitting, feet; \
-                 models/hrp2c/hrp2c.toml is an example)",
-                urdf.display()
-            )
-            .into());
+            let (config, notes) = guessed_config(urdf)?;
+            eprintln!(
+                "headsteer: no --config: using the config guessed from {} (`headsteer robot \
+                 init` prints it){}",
+                urdf.display(),
+                if notes.is_empty() { String::new() } else { format!("; {}", notes.join("; ")) }
+            );
+            config
         }
         (None, None) => Config::builtin()?,
     };
@@ -286,6 +318,20 @@ fn run_one(
     let summary = run_scenario_camera(config, scenario, world, log, camera, progress, extra)?;
     bar.finish_and_clear();
     Ok(summary)
+}
+
+fn robot_init(urdf: &Path) -> CliResult<()> {
+    let text = std::fs::read_to_string(urdf).map_err(|e| format!("{}: {e}", urdf.display()))?;
+    let name = urdf.file_name().map_or("robot.urdf".into(), |n| n.to_string_lossy().to_string());
+    let guess = headsteer::robot_init::guess(&text, &name)
+        .map_err(|e| format!("{}: {e}", urdf.display()))?;
+    // The guess must load as it is written (the same checks as any config).
+    guessed_config(urdf)?;
+    for n in &guess.notes {
+        eprintln!("headsteer: note: {n}");
+    }
+    print!("{}", guess.toml);
+    Ok(())
 }
 
 fn table(rows: &[Summary]) {
@@ -807,6 +853,7 @@ fn main() -> ExitCode {
         Some(Cmd::Mouse { keyboard, evdev, spacenavd, config, prefix }) => {
             run_mouse(keyboard, evdev, spacenavd, config, prefix)
         }
+        Some(Cmd::Robot { cmd: RobotCmd::Init { urdf } }) => robot_init(&urdf),
         Some(Cmd::Model { robot }) => {
             load_config(&robot).and_then(|c| model_summary(&c).map_err(Into::into))
         }

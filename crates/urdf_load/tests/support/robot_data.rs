@@ -21,7 +21,13 @@ pub fn robots_dir() -> PathBuf {
     if let Some(d) = std::env::var_os("EXAMPLE_ROBOT_DATA") {
         return PathBuf::from(d);
     }
-    let lib = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../.venv/lib");
+    // The workspace's `.venv`: above a crate's folder, or in the root package's own.
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let lib = manifest
+        .ancestors()
+        .map(|d| d.join(".venv/lib"))
+        .find(|d| d.is_dir())
+        .unwrap_or_else(|| manifest.join("../../.venv/lib"));
     let found = std::fs::read_dir(&lib).ok().and_then(|dir| {
         dir.flatten()
             .map(|e| e.path().join("site-packages/cmeel.prefix/share/example-robot-data/robots"))
