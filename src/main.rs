@@ -661,7 +661,7 @@ fn view(
         headsteer::log::Recording::read(file).map_err(|e| format!("{}: {e}", file.display()))?;
     let config = rec.log.meta.config()?;
     let props = match &rec.log.meta.scene {
-        Some(name) => headsteer::prop_boxes(&scene_by_name(name)?),
+        Some(name) => headsteer::prop_boxes(&scene_by_name(name, &config.robot)?),
         None => Vec::new(),
     };
     let camera = SimulationSettings::for_config(&config).map(|s| s.camera).unwrap_or_default();
@@ -889,7 +889,7 @@ fn main() -> ExitCode {
                         .map_err(|e| ControllerError::Scenario(e.to_string()))?;
                     println!("{text}");
                 } else {
-                    table(&[summary.clone()]);
+                    table(std::slice::from_ref(&summary));
                 }
                 if check && !summary.passed {
                     let failed: Vec<String> = summary

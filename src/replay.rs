@@ -125,7 +125,7 @@ pub fn replay(log: &LogFile) -> Result<ReplayReport, ReplayError> {
                 None => scenario_scene_name(&log.meta.scenario).to_string(),
             };
             let settings = SimulationSettings::for_config(&config)?;
-            let scene = simulation::scene_by_name(&name)?;
+            let scene = simulation::scene_by_name(&name, &config.robot)?;
             let mut sim = Simulation::new(config, settings, &scene)?;
             replay_on(sim.runner_mut(), log, Some(name))
         }

@@ -90,7 +90,7 @@ pub fn run_scenario_camera(
         World::Rapier => {
             let mut settings = SimulationSettings::for_config(&config)?;
             settings.image = camera;
-            let scene = scenario_scene(&scenario.name);
+            let scene = scenario_scene(&scenario.name, &config.robot)?;
             let mut sim = Simulation::new(config, settings, &scene)?;
             let scene = (scenario_scene_name(&scenario.name), prop_boxes(&scene));
             run_on(sim.runner_mut(), scenario, log, Some(scene), progress, extra)

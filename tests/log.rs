@@ -462,7 +462,8 @@ fn a_tap_gets_the_files_channels_and_bytes_and_a_tapped_file_is_unchanged() {
 #[test]
 fn props_are_cubes_of_every_scene_update_and_absent_without_props() {
     let config = Config::builtin().unwrap();
-    let scene = headsteer::sim::scene_by_name("hidden-object").unwrap();
+    let hrp2c = headsteer::wbik::builtin::hrp2c().unwrap();
+    let scene = headsteer::sim::scene_by_name("hidden-object", &hrp2c).unwrap();
     let props = headsteer::prop_boxes(&scene);
     assert_eq!(props.len(), scene.props().len());
     let mut runner = Runner::new(Controller::new(config.clone()).unwrap(), Kinematic);

@@ -407,8 +407,12 @@ fn bad_input_is_refused_and_the_robot_keeps_standing() {
         .unwrap_err(),
         SimulationError::World(SimError::UnknownProp("nothing".into()))
     );
-    assert!(headsteer::scene_by_name("moon").is_err());
-    assert_eq!(headsteer::scene_by_name("under-table").unwrap(), Scene::under_table());
+    assert!(headsteer::scene_by_name("moon", &config.robot).is_err());
+    assert!(headsteer::sim::check_scene_name("moon").is_err());
+    assert_eq!(
+        headsteer::scene_by_name("under-table", &config.robot).unwrap(),
+        Scene::under_table()
+    );
 
     // Non-finite and out-of-range commands are refused by the controller (as no input): the
     // robot keeps standing, exactly like a robot that got no input at all.

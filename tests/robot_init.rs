@@ -121,3 +121,36 @@ fn a_urdf_without_legs_is_refused_in_words() {
     assert!(e.starts_with("no humanoid found"), "{e}");
     assert!(guess("<robot", "x.urdf").is_err());
 }
+
+#[test]
+fn scenes_are_sized_for_the_robot() {
+    use headsteer::sim::scene_scale;
+    use headsteer::sim_rapier::{Scene, SceneScale};
+    let hrp2c = headsteer::wbik::builtin::hrp2c().unwrap();
+    assert_eq!(scene_scale(&hrp2c).unwrap(), SceneScale::ONE);
+    assert_eq!(
+        headsteer::sim::scenario_scene("look-under-table", &hrp2c).unwrap(),
+        Scene::under_table()
+    );
+    let (path, text) = robot_data::urdf(robot_data::TALOS);
+    let talos = guessed(&text, "talos_reduced.urdf", path.parent().unwrap());
+    let k = scene_scale(&talos).unwrap();
+    // TALOS is taller and wider-armed than hrp2c: the table's underside rises with its
+    // camera, the screen moves out beyond its arms.
+    let scene = headsteer::sim::scenario_scene("find-hidden-object", &talos).unwrap();
+    let screen = scene.prop("screen").unwrap();
+    let inner = screen.pose.translation.y - screen.half_extents.y;
+    let (base, q) = talos.config.half_sitting(&talos.model).unwrap();
+    let mut d = Data::new(&talos.model);
+    talos.model.forward_kinematics(&mut d, &base, &q).unwrap();
+    let widest = d.frame_poses().iter().map(|p| p.translation.y.abs()).fold(0.0, f64::max);
+    assert!(inner > widest + 0.1, "screen's inner face {inner} m, arms reach {widest} m");
+    assert!(k.height > 1.0 && k.lateral >= 1.0, "{k:?}");
+    let table = headsteer::sim::scenario_scene("look-under-table", &talos).unwrap();
+    let t = table.prop("table").unwrap();
+    let underside = t.pose.translation.z - t.half_extents.z;
+    let cam = talos.model.frame_id(&talos.config.frames.head_camera).unwrap();
+    let cam_z = d.frame_pose(cam).translation.z;
+    // hrp2c: camera 1.40 m, underside 1.10 m; the same ratio on TALOS.
+    assert!(underside < cam_z - 0.2 && underside > 0.7 * cam_z, "{underside} vs camera {cam_z}");
+}

@@ -149,7 +149,7 @@ impl LiveSettings {
                     "scene '{name}' needs the rapier world (--world rapier)"
                 )));
             }
-            scene_by_name(name)?;
+            simulation::check_scene_name(name)?;
         }
         self.guard.validate()
     }
@@ -399,7 +399,7 @@ pub fn run(
         World::Rapier => {
             let sim_settings = sim_settings?;
             let scene = match &settings.scene {
-                Some(name) => scene_by_name(name)?,
+                Some(name) => scene_by_name(name, &config.robot)?,
                 None => Scene::empty(),
             };
             let sim = Simulation::new(config, sim_settings, &scene)?;

@@ -68,7 +68,7 @@ fn run_ticks(
     let mut logger = match log {
         Some((path, name, scene)) => {
             // The scene's name goes into the metadata: `headsteer replay` rebuilds the world.
-            let props = scene_by_name(scene)
+            let props = scene_by_name(scene, &runner.controller().config().robot)
                 .map(|s| s.props().iter().map(prop_box).collect())
                 .unwrap_or_default();
             let info =
@@ -242,8 +242,8 @@ impl Simulation {
         camera: bool,
     ) -> PyResult<Simulation> {
         let name = scene.unwrap_or("empty").to_string();
-        let the_scene = scene_by_name(&name).map_err(sim_error)?;
         let config = load_config(model, config)?;
+        let the_scene = scene_by_name(&name, &config.robot).map_err(sim_error)?;
         let mut settings = SimulationSettings::for_config(&config).map_err(sim_error)?;
         // The head camera's image in every observation and so in logs (10 Hz of sim time).
         settings.image = camera.then(ImageSettings::default);

@@ -64,7 +64,7 @@ pub use camera::{CameraSettings, CameraSettingsBuilder, Image};
 pub use error::SimError;
 pub use gains::{DerivedGains, JointLoad};
 pub use measurement::{Fall, FallReason, FootContact, Measurement};
-pub use scene::{Prop, PropKind, Scene, SceneBuilder};
+pub use scene::{Prop, PropKind, Scene, SceneBuilder, SceneScale};
 pub use settings::{GainRule, Gains, SimSettings, SimSettingsBuilder};
 /// What loading reports about a URDF: inertias repaired ([`World::inertia_repairs`]), mimic
 /// joints locked ([`World::locked_mimic_joints`]).

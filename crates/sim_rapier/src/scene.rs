@@ -30,6 +30,33 @@ pub struct Prop {
     pub pose: Isometry3<f64>,
 }
 
+/// Factors on the preset scenes' sizes, for a robot other than the built-in hrp2c (whose
+/// scenes are [`SceneScale::ONE`]): x lengths (along the walk) times `forward`, y lengths
+/// times `lateral`, heights times `height`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneScale {
+    /// Along x.
+    pub forward: f64,
+    /// Along y.
+    pub lateral: f64,
+    /// Along z.
+    pub height: f64,
+}
+
+impl SceneScale {
+    /// The built-in robot's scenes, unscaled.
+    pub const ONE: SceneScale = SceneScale { forward: 1.0, lateral: 1.0, height: 1.0 };
+
+    fn v(&self, x: f64, y: f64, z: f64) -> Vector3<f64> {
+        Vector3::new(x * self.forward, y * self.lateral, z * self.height)
+    }
+
+    fn at(&self, x: f64, y: f64, z: f64) -> Isometry3<f64> {
+        let v = self.v(x, y, z);
+        at(v.x, v.y, v.z)
+    }
+}
+
 /// The props of a world. An empty scene is just the ground.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Scene {
@@ -67,13 +94,18 @@ impl Scene {
     /// the right of straight back). The geometry was checked against the head camera's path
     /// in the `find-hidden-object` scenario (see the root package's `docs/rapier.md`).
     pub fn hidden_object() -> Scene {
+        Scene::hidden_object_scaled(SceneScale::ONE)
+    }
+
+    /// [`Scene::hidden_object`] sized for another robot.
+    pub fn hidden_object_scaled(k: SceneScale) -> Scene {
         let (x, y, z) = (0.3, 0.8, 1.0);
         let half = 0.1;
         let stand = (z - half) / 2.0;
         Scene::builder()
-            .prop("screen", PropKind::Screen, Vector3::new(0.6, 0.025, 0.9), at(0.1, 0.5, 0.9))
-            .prop("object", PropKind::Target, Vector3::new(half, half, half), at(x, y, z))
-            .prop("stand", PropKind::Obstacle, Vector3::new(0.05, 0.05, stand), at(x, y, stand))
+            .prop("screen", PropKind::Screen, k.v(0.6, 0.025, 0.9), k.at(0.1, 0.5, 0.9))
+            .prop("object", PropKind::Target, k.v(half, half, half), k.at(x, y, z))
+            .prop("stand", PropKind::Obstacle, k.v(0.05, 0.05, stand), k.at(x, y, stand))
             .build()
             .expect("preset scene is valid")
     }
@@ -86,14 +118,19 @@ impl Scene {
     /// about 1.30 m (for a camera 0.14 m ahead of the origin; lower when closer to the
     /// table) to see it under the near edge.
     pub fn under_table() -> Scene {
+        Scene::under_table_scaled(SceneScale::ONE)
+    }
+
+    /// [`Scene::under_table`] sized for another robot.
+    pub fn under_table_scaled(k: SceneScale) -> Scene {
         let (near, depth, width, underside, top) = (0.6, 0.8, 1.0, 1.10, 0.04);
         let cx = near + depth / 2.0;
         let leg_h = underside / 2.0;
         let mut b = Scene::builder().prop(
             "table",
             PropKind::Table,
-            Vector3::new(depth / 2.0, width / 2.0, top / 2.0),
-            at(cx, 0.0, underside + top / 2.0),
+            k.v(depth / 2.0, width / 2.0, top / 2.0),
+            k.at(cx, 0.0, underside + top / 2.0),
         );
         for (name, sx, sy) in
             [("fl", 1.0, 1.0), ("fr", 1.0, -1.0), ("bl", -1.0, 1.0), ("br", -1.0, -1.0)]
@@ -101,15 +138,15 @@ impl Scene {
             b = b.prop(
                 &format!("table_leg_{name}"),
                 PropKind::Table,
-                Vector3::new(0.02, 0.02, leg_h),
-                at(cx - sx * (depth / 2.0 - 0.04), sy * (width / 2.0 - 0.04), leg_h),
+                k.v(0.02, 0.02, leg_h),
+                k.at(cx - sx * (depth / 2.0 - 0.04), sy * (width / 2.0 - 0.04), leg_h),
             );
         }
         b.prop(
             "object",
             PropKind::Target,
-            Vector3::new(0.04, 0.04, 0.04),
-            at(near + 0.21, 0.0, underside - 0.04),
+            k.v(0.04, 0.04, 0.04),
+            k.at(near + 0.21, 0.0, underside - 0.04),
         )
         .build()
         .expect("preset scene is valid")

@@ -25,7 +25,9 @@ pub mod soak;
 mod trajectory;
 
 pub use plant::{Camera, ImageSettings, RapierPlant, SimulationError, WORLD};
-pub use scenes::{scenario_scene, scenario_scene_name, scene_by_name};
+pub use scenes::{
+    check_scene_name, scenario_scene, scenario_scene_name, scene_by_name, scene_scale,
+};
 pub use simulation::{Simulation, SimulationSettings, SimulationSettingsBuilder};
 pub use trajectory::Trajectory;
 

@@ -145,7 +145,8 @@ impl Simulation {
     /// settings ([`SimulationSettings::for_config`]).
     pub fn for_scenario(config: Config, scenario: &str) -> Result<Simulation, SimulationError> {
         let settings = SimulationSettings::for_config(&config)?;
-        Simulation::new(config, settings, &scenario_scene(scenario))
+        let scene = scenario_scene(scenario, &config.robot)?;
+        Simulation::new(config, settings, &scene)
     }
 
     /// Like [`Simulation::new`], with the world built from its own URDF text (`None`: the
