@@ -18,7 +18,9 @@ mod run;
 pub mod web;
 pub mod words;
 
-pub use run::{RunFailure, World, prop_boxes, run_scenario, run_scenario_camera};
+pub use run::{
+    OPERATOR_MAX_TIME, RunFailure, RunOptions, World, prop_boxes, run_scenario, run_scenario_camera,
+};
 
 pub use controller::{
     AXES, Command, CommandError, Config, Controller, ControllerError, ControllerSettings, Event,

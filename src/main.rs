@@ -31,8 +31,8 @@ use clap::{Parser, Subcommand};
 use headsteer::sim::soak;
 use headsteer::words::{count, count_w};
 use headsteer::{
-    Config, ControllerError, FnObserver, ImageSettings, Observer, Scenario, SimulationSettings,
-    Summary, Tick, World, plot, replay, run_scenario_camera, scene_by_name,
+    Config, ControllerError, FnObserver, ImageSettings, Observer, RunOptions, Scenario,
+    SimulationSettings, Summary, Tick, World, plot, replay, run_scenario_camera, scene_by_name,
 };
 use headsteer::{live, mouse, web};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
@@ -91,6 +91,10 @@ enum Cmd {
         /// printed either way; the failed marks are named on stderr).
         #[arg(long)]
         check: bool,
+        /// Play the scenario's goal with the closed-loop operator (steers by watching the
+        /// robot until the goal is met, any robot) instead of its script (timed for hrp2c).
+        #[arg(long)]
+        operator: bool,
         /// Also record the head camera's image (160 × 120 at 10 Hz of sim time, ray cast in
         /// the Rapier world) as `/camera/head/image` and `/camera/head/calibration`.
         #[arg(long, requires = "log")]
@@ -308,14 +312,13 @@ type CliResult<T> = Result<T, Box<dyn std::error::Error>>;
 fn run_one(
     config: Config,
     scenario: &Scenario,
-    log: Option<&Path>,
     world: World,
-    camera: Option<ImageSettings>,
+    options: &RunOptions<'_>,
     bar: ProgressBar,
     extra: &mut [&mut dyn Observer],
 ) -> CliResult<Summary> {
     let progress = |f: f64| bar.set_position((f * 1000.0) as u64);
-    let summary = run_scenario_camera(config, scenario, world, log, camera, progress, extra)?;
+    let summary = run_scenario_camera(config, scenario, world, options, progress, extra)?;
     bar.finish_and_clear();
     Ok(summary)
 }
@@ -413,9 +416,15 @@ fn demo(out: &Path, world: World, camera: bool) -> CliResult<()> {
                 scope.spawn(move || {
                     let in_terminal = !bar.is_hidden();
                     let camera = camera.then(ImageSettings::default);
-                    let result =
-                        run_one(config, &scenario, Some(&log), world, camera, bar, &mut [])
-                            .map_err(|e| e.to_string());
+                    let result = run_one(
+                        config,
+                        &scenario,
+                        world,
+                        &RunOptions { log: Some(&log), camera, operator: false },
+                        bar,
+                        &mut [],
+                    )
+                    .map_err(|e| e.to_string());
                     let n = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
                     let line = match &result {
                         Ok(s) => format!(
@@ -857,11 +866,12 @@ fn main() -> ExitCode {
         Some(Cmd::Model { robot }) => {
             load_config(&robot).and_then(|c| model_summary(&c).map_err(Into::into))
         }
-        Some(Cmd::Run { scenario, world, robot, json, events, log, check, camera }) => {
+        Some(Cmd::Run { scenario, world, robot, json, events, log, check, operator, camera }) => {
             load_config(&robot).and_then(|config| {
                 let scenario = load_scenario(&scenario)?;
                 let bar = progress_bar(&scenario.name);
                 let camera = camera.then(ImageSettings::default);
+                let options = RunOptions { log: log.as_deref(), camera, operator };
                 let summary = if events {
                     let printer = bar.clone();
                     let mut print = FnObserver(move |t: &Tick<'_>| {
@@ -872,17 +882,9 @@ fn main() -> ExitCode {
                             });
                         }
                     });
-                    run_one(
-                        config,
-                        &scenario,
-                        log.as_deref(),
-                        world,
-                        camera,
-                        bar,
-                        &mut [&mut print],
-                    )?
+                    run_one(config, &scenario, world, &options, bar, &mut [&mut print])?
                 } else {
-                    run_one(config, &scenario, log.as_deref(), world, camera, bar, &mut [])?
+                    run_one(config, &scenario, world, &options, bar, &mut [])?
                 };
                 if json {
                     let text = serde_json::to_string(&summary)

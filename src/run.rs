@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use controller::{
-    Config, Controller, FnObserver, Kinematic, Observer, Plant, RunError, Runner, Scenario,
-    Summary, Tick,
+    Config, Controller, FnObserver, Kinematic, Observer, Operator, Plant, RunError, Runner,
+    Scenario, Summary, Tick,
 };
 use runlog::{LogError, LogSettings, Logger, PropBox, RunInfo};
 use sim_rapier::Scene;
@@ -60,8 +60,24 @@ pub fn run_scenario(
     log: Option<&Path>,
     progress: impl FnMut(f64),
 ) -> Result<Summary, RunFailure> {
-    run_scenario_camera(config, scenario, world, log, None, progress, &mut [])
+    let options = RunOptions { log, ..RunOptions::default() };
+    run_scenario_camera(config, scenario, world, &options, progress, &mut [])
 }
+
+/// How [`run_scenario_camera`] runs a scenario.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions<'a> {
+    /// Record the run into this MCAP file.
+    pub log: Option<&'a Path>,
+    /// Render the head camera's image into the observations (and the log).
+    pub camera: Option<ImageSettings>,
+    /// Played by the closed-loop [`Operator`] (its goal, not the script), for at most
+    /// [`OPERATOR_MAX_TIME`].
+    pub operator: bool,
+}
+
+/// The longest an operator run goes on, s.
+pub const OPERATOR_MAX_TIME: f64 = 240.0;
 
 /// [`run_scenario`], with more observers of every tick (after the recorder and the log), and
 /// with the head camera's image rendered into the observations
@@ -71,11 +87,21 @@ pub fn run_scenario_camera(
     config: Config,
     scenario: &Scenario,
     world: World,
-    log: Option<&Path>,
-    camera: Option<ImageSettings>,
+    options: &RunOptions<'_>,
     progress: impl FnMut(f64),
     extra: &mut [&mut dyn Observer],
 ) -> Result<Summary, RunFailure> {
+    let (log, camera) = (options.log, options.camera);
+    let operator = if options.operator {
+        Some(Operator::for_scenario(&scenario.name).ok_or_else(|| {
+            SimulationError::Settings(format!(
+                "no operator plays '{}' (only the built-in scenarios have goals)",
+                scenario.name
+            ))
+        })?)
+    } else {
+        None
+    };
     match world {
         World::Kinematic => {
             if camera.is_some() {
@@ -85,7 +111,7 @@ pub fn run_scenario_camera(
                 .into());
             }
             let mut runner = Runner::new(Controller::new(config)?, Kinematic);
-            run_on(&mut runner, scenario, log, None, progress, extra)
+            run_on(&mut runner, scenario, operator, log, None, progress, extra)
         }
         World::Rapier => {
             let mut settings = SimulationSettings::for_config(&config)?;
@@ -93,7 +119,7 @@ pub fn run_scenario_camera(
             let scene = scenario_scene(&scenario.name, &config.robot)?;
             let mut sim = Simulation::new(config, settings, &scene)?;
             let scene = (scenario_scene_name(&scenario.name), prop_boxes(&scene));
-            run_on(sim.runner_mut(), scenario, log, Some(scene), progress, extra)
+            run_on(sim.runner_mut(), scenario, operator, log, Some(scene), progress, extra)
         }
     }
 }
@@ -111,6 +137,7 @@ pub fn prop_boxes(scene: &Scene) -> Vec<PropBox> {
 fn run_on<P: Plant>(
     runner: &mut Runner<P>,
     scenario: &Scenario,
+    operator: Option<Operator>,
     log: Option<&Path>,
     scene: Option<(&str, Vec<PropBox>)>,
     mut progress: impl FnMut(f64),
@@ -120,7 +147,10 @@ where
     RunFailure: From<P::Error>,
 {
     let config = runner.controller().config().clone();
-    let n = scenario.commands(config.controller.dt).len().max(1);
+    let n = match operator {
+        Some(_) => (OPERATOR_MAX_TIME / config.controller.dt) as usize,
+        None => scenario.commands(config.controller.dt).len().max(1),
+    };
     let start = runner.view();
     let mut logger = match log {
         Some(path) => {
@@ -144,7 +174,13 @@ where
     for o in extra.iter_mut() {
         observers.push(&mut **o);
     }
-    let summary = match runner.run_scenario(scenario, &mut observers) {
+    let result = match operator {
+        Some(mut op) => {
+            runner.run_operator(&scenario.name, &mut op, OPERATOR_MAX_TIME, &mut observers)
+        }
+        None => runner.run_scenario(scenario, &mut observers),
+    };
+    let summary = match result {
         Ok(s) => s,
         Err(RunError::Plant(e)) => return Err(e.into()),
         Err(RunError::Observer(e)) => {

@@ -10,6 +10,7 @@ use zmp_preview::{Foot, Footstep};
 use crate::command::Command;
 use crate::controller::Controller;
 use crate::error::ControllerError;
+use crate::operator::Operator;
 use crate::plant::{Observation, Plant};
 use crate::recorder::{Recorder, Summary};
 use crate::scenario::Scenario;
@@ -165,6 +166,31 @@ impl<P: Plant> Runner<P> {
         }
         self.run(commands, &mut all)?;
         drop(all);
+        Ok(rec.finish())
+    }
+
+    /// Runs scenario `name` played by `operator` (its commands from each tick's view) until
+    /// its goal is met or `max_time` s have passed, judged by the scenario's pass marks.
+    pub fn run_operator(
+        &mut self,
+        name: &str,
+        operator: &mut Operator,
+        max_time: f64,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<Summary, RunError<P::Error>> {
+        let mut rec = Recorder::new(&self.view(), self.controller.config(), name);
+        let dt = self.controller.config().controller.dt;
+        let ticks = (max_time / dt).ceil() as u64;
+        let start = self.state().tick;
+        while !operator.done() && self.state().tick - start < ticks {
+            let command = operator.command(&self.view());
+            self.tick(&command).map_err(RunError::Plant)?;
+            let tick = self.view();
+            rec.observe(&tick)?;
+            for o in observers.iter_mut() {
+                o.observe(&tick)?;
+            }
+        }
         Ok(rec.finish())
     }
 
