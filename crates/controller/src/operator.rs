@@ -182,7 +182,7 @@ impl Operator {
             }
             (_, Stage::ScanRight) => {
                 // Look about 25° right of straight back, then as far left, stopping on sight.
-                if (self.seen && measured) || !measured {
+                if self.seen || !measured {
                     self.next(Stage::Hold, t);
                 } else if in_stage >= 1.0 {
                     self.next(Stage::ScanLeft, t);
