@@ -53,7 +53,9 @@
 pub mod camera;
 mod convert;
 mod error;
+mod hull;
 mod measurement;
+mod mesh_shape;
 mod robot;
 mod scene;
 mod settings;
@@ -62,6 +64,8 @@ mod world;
 pub use camera::{CameraSettings, CameraSettingsBuilder, Image};
 pub use error::SimError;
 pub use measurement::{Fall, FallReason, FootContact, Measurement};
+pub use mesh_shape::ConvexPart;
+pub use robot::CollisionShape;
 pub use scene::{Prop, PropKind, Scene, SceneBuilder};
 pub use settings::{GainRule, Gains, SimSettings, SimSettingsBuilder};
 /// What loading reports about a URDF: inertias repaired ([`World::inertia_repairs`]), mimic

@@ -13,7 +13,9 @@ use rapier3d::dynamics::{
     GenericJointBuilder, ImpulseJointHandle, JointAxesMask, JointAxis, MotorModel, MultibodyIndex,
     RigidBodyBuilder, RigidBodyHandle,
 };
-use rapier3d::geometry::{ColliderBuilder, Group, InteractionGroups, InteractionTestMode};
+use rapier3d::geometry::{
+    ColliderBuilder, Group, InteractionGroups, InteractionTestMode, SharedShape,
+};
 use rapier3d::math::Matrix as Mat3f;
 use rapier3d::pipeline::PhysicsWorld;
 use rapier3d::prelude::MassProperties;
@@ -59,13 +61,33 @@ pub(crate) struct ShapeDesc {
     pub pose: Isometry3<f64>,
 }
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(crate) enum ShapeKind {
     Cuboid(Vector3<f64>),
     Ball(f64),
     /// Half height along the shape's z, radius.
     Cylinder(f64, f64),
     Capsule(f64, f64),
+    /// A mesh's convex hull or decomposition ([`crate::mesh_shape`]), in the collision's
+    /// frame.
+    Mesh(SharedShape, Vec<crate::mesh_shape::ConvexPart>),
+}
+
+/// One collision shape of the robot as the world holds it ([`crate::World::collision_shapes`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CollisionShape {
+    /// The URDF link it belongs to.
+    pub link: String,
+    /// The shape's frame in the link's frame: the URDF collision origin (for cylinders and
+    /// capsules then turned so Rapier's y axis is the URDF's z).
+    pub pose_in_link: Isometry3<f64>,
+    /// `box`, `sphere`, `cylinder`, `capsule` or `mesh`.
+    pub kind: &'static str,
+    /// For a mesh: its convex hull (one part) or decomposition, in the shape's frame; empty
+    /// for the primitives.
+    pub convex_parts: Vec<crate::mesh_shape::ConvexPart>,
+    /// Volume, m³ (parry's integration of the shape; f32).
+    pub volume: f64,
 }
 
 /// A rigid body of the multibody: a link moved by a joint (or the root) and the links
@@ -120,10 +142,10 @@ fn x_onto(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
 
 impl RobotDesc {
     /// Reads URDF text (visual-only elements ignored; errors with their line and element)
-    /// and builds the description.
-    pub fn from_text(text: &str) -> Result<RobotDesc, SimError> {
+    /// and builds the description; collision meshes are looked up with `search`.
+    pub fn from_text(text: &str, search: &urdf_load::MeshSearch) -> Result<RobotDesc, SimError> {
         let parsed = urdf_load::read(text).map_err(|e| SimError::Urdf(e.to_string()))?;
-        RobotDesc::from_urdf(parsed.robot, Some(&parsed.places))
+        RobotDesc::from_urdf(parsed.robot, Some(&parsed.places), search)
     }
 
     /// Checks the whole tree: mimic joints locked ([`urdf_load::lock_mimic_joints`]),
@@ -131,6 +153,7 @@ impl RobotDesc {
     pub fn from_urdf(
         mut robot: urdf_rs::Robot,
         places: Option<&urdf_load::Places>,
+        search: &urdf_load::MeshSearch,
     ) -> Result<RobotDesc, SimError> {
         let urdf = |m: String| SimError::Urdf(m);
         let locked_mimic = urdf_load::lock_mimic_joints(&mut robot, places)
@@ -294,6 +317,7 @@ impl RobotDesc {
 
         let mut shapes = Vec::new();
         for (i, l) in robot.links.iter().enumerate() {
+            let mut n_mesh = 0;
             for (k, c) in l.collision.iter().enumerate() {
                 let what = format!("link '{}' collision {k}", l.name);
                 let pose = link_in_body[i] * urdf_pose(&c.origin, &what)?;
@@ -329,10 +353,19 @@ impl RobotDesc {
                         };
                         (kind, pose * y_to_z)
                     }
-                    G::Mesh { .. } => {
-                        return Err(urdf(format!(
-                            "{what}: mesh collision geometry is not supported (use boxes, cylinders, spheres, capsules)"
-                        )));
+                    G::Mesh { filename, scale } => {
+                        let place = places.and_then(|p| {
+                            p.inside("link", &l.name, "collision/geometry/mesh", n_mesh)
+                        });
+                        n_mesh += 1;
+                        let scale = scale.map_or([1.0; 3], |s| s.0);
+                        let mesh = urdf_load::mesh::load(filename, scale, search, place.clone())
+                            .map_err(|e| SimError::Urdf(e.to_string()))?;
+                        let m = crate::mesh_shape::mesh_shape(&mesh).map_err(|e| {
+                            let at = place.map(|p| format!("{p}: ")).unwrap_or_default();
+                            urdf(format!("{at}{what}: '{filename}': {e}"))
+                        })?;
+                        (ShapeKind::Mesh(m.shape, m.parts), pose)
                     }
                 };
                 shapes.push(ShapeDesc { link: i, kind, pose });
@@ -444,6 +477,39 @@ fn joint_motion(jd: &JointDesc, q: f64) -> Isometry3<f64> {
 }
 
 impl RobotDesc {
+    /// Every collision shape, in the URDF's order of links and collisions.
+    pub fn collision_shapes(&self) -> Vec<CollisionShape> {
+        self.shapes
+            .iter()
+            .map(|s| {
+                let mut parts = Vec::new();
+                let (kind, shape) = match &s.kind {
+                    ShapeKind::Cuboid(h) => {
+                        ("box", SharedShape::cuboid(h.x as f32, h.y as f32, h.z as f32))
+                    }
+                    ShapeKind::Ball(r) => ("sphere", SharedShape::ball(*r as f32)),
+                    ShapeKind::Cylinder(hh, r) => {
+                        ("cylinder", SharedShape::cylinder(*hh as f32, *r as f32))
+                    }
+                    ShapeKind::Capsule(hh, r) => {
+                        ("capsule", SharedShape::capsule_y(*hh as f32, *r as f32))
+                    }
+                    ShapeKind::Mesh(m, p) => {
+                        parts = p.clone();
+                        ("mesh", m.clone())
+                    }
+                };
+                CollisionShape {
+                    link: self.link_names[s.link].clone(),
+                    pose_in_link: self.link_in_body[s.link].inverse() * s.pose,
+                    kind,
+                    convex_parts: parts,
+                    volume: crate::mesh_shape::volume(&shape),
+                }
+            })
+            .collect()
+    }
+
     /// Pose of every body with the joints at `q` (world order) and the root at `base`.
     pub fn body_poses(&self, q: &[f64], base: &Isometry3<f64>) -> Vec<Isometry3<f64>> {
         let mut body_pose = vec![*base; self.bodies.len()];
@@ -506,11 +572,12 @@ impl RobotDesc {
             handles.push(world.bodies.insert(rb));
         }
         for s in &self.shapes {
-            let builder = match s.kind {
+            let builder = match &s.kind {
                 ShapeKind::Cuboid(h) => ColliderBuilder::cuboid(h.x as f32, h.y as f32, h.z as f32),
-                ShapeKind::Ball(r) => ColliderBuilder::ball(r as f32),
-                ShapeKind::Cylinder(hh, r) => ColliderBuilder::cylinder(hh as f32, r as f32),
-                ShapeKind::Capsule(hh, r) => ColliderBuilder::capsule_y(hh as f32, r as f32),
+                ShapeKind::Ball(r) => ColliderBuilder::ball(*r as f32),
+                ShapeKind::Cylinder(hh, r) => ColliderBuilder::cylinder(*hh as f32, *r as f32),
+                ShapeKind::Capsule(hh, r) => ColliderBuilder::capsule_y(*hh as f32, *r as f32),
+                ShapeKind::Mesh(shape, _) => ColliderBuilder::new(shape.clone()),
             };
             let collider = builder
                 .position(to_pose(&s.pose))

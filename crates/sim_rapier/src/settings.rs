@@ -95,6 +95,10 @@ pub struct SimSettings {
     /// last control period; farther away the constraint could only have a zero impulse and
     /// costs a mass-matrix solve per sub-step for nothing. `f64::INFINITY`: always.
     pub limit_margin: f64,
+    /// Package search folders for collision meshes, in order: `package://PKG/rest` is
+    /// `<dir>/PKG/rest`; the entries of `ROS_PACKAGE_PATH` are searched after these (see
+    /// [`urdf_load::MeshSearch`]). Empty by default.
+    pub package_path: Vec<std::path::PathBuf>,
 }
 
 /// The built-in robot's PD gains: legs, torso and head, arms (STACK.md, measured).
@@ -128,6 +132,7 @@ impl Default for SimSettings {
             split_joints: vec!["RARM_JOINT0".into(), "LARM_JOINT0".into()],
             pgs_iterations: 8,
             limit_margin: 0.1,
+            package_path: Vec::new(),
         }
     }
 }
@@ -387,6 +392,11 @@ impl SimSettingsBuilder {
     /// always).
     pub fn limit_margin(mut self, margin: f64) -> Self {
         self.settings.limit_margin = margin;
+        self
+    }
+    /// Package search folders for collision meshes (replacing any given before).
+    pub fn package_path(mut self, dirs: &[std::path::PathBuf]) -> Self {
+        self.settings.package_path = dirs.to_vec();
         self
     }
     /// The validated settings.

@@ -199,12 +199,15 @@ impl World {
     ) -> Result<World, SimError> {
         settings.validate()?;
         scene.validate()?;
+        let search = |dir: Option<&Path>| {
+            urdf_load::MeshSearch::new(dir, &settings.package_path).with_ros_package_path()
+        };
         let desc = match urdf {
-            Urdf::Text(t) => RobotDesc::from_text(t),
+            Urdf::Text(t) => RobotDesc::from_text(t, &search(None)),
             Urdf::File(p) => {
                 let text = std::fs::read_to_string(p)
                     .map_err(|e| SimError::Io { path: p.to_path_buf(), reason: e.to_string() })?;
-                RobotDesc::from_text(&text).map_err(|e| match e {
+                RobotDesc::from_text(&text, &search(p.parent())).map_err(|e| match e {
                     SimError::Urdf(m) => SimError::Urdf(format!("{}: {m}", p.display())),
                     e => e,
                 })
@@ -315,6 +318,13 @@ impl World {
         };
         world.measure();
         Ok(world)
+    }
+
+    /// Every collision shape of the robot, in the URDF's order of links and collisions
+    /// (one per `<collision>`): what the world collides with, meshes as their convex hulls
+    /// or decompositions.
+    pub fn collision_shapes(&self) -> Vec<crate::CollisionShape> {
+        self.desc.collision_shapes()
     }
 
     /// Joint names in the world's order (the URDF's order of movable joints): the order of

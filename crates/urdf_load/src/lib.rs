@@ -13,17 +13,21 @@
 //! - [`inertia`]: the physical-validity check of a rotational inertia (positive semi-definite,
 //!   triangle inequality of the principal moments), every bad link at once, and the repair
 //!   rule (the nearest valid inertia with the same principal axes).
+//! - [`mesh`]: collision meshes: `package://`, `file://` and relative URIs resolved against
+//!   search folders and `ROS_PACKAGE_PATH`, STL, OBJ and COLLADA files read and scaled.
 //!
 //! Units are SI (kg, m, kg·m², rad).
 
 mod error;
 pub mod inertia;
+pub mod mesh;
 mod mimic;
 mod places;
 mod read;
 
 pub use error::UrdfError;
 pub use inertia::{InertiaFault, InertiaIssue, inertia_issues};
+pub use mesh::{Mesh, MeshError, MeshSearch};
 pub use mimic::{LockedMimic, lock_mimic_joints};
 pub use places::{Place, Places};
 pub use read::{Parsed, read};
