@@ -136,7 +136,7 @@ fn bad_urdfs_are_refused() {
             ),
         ),
         (
-            "mesh",
+            "missing mesh",
             tiny(
                 r#"<joint name="f" type="fixed"><parent link="base"/><child link="x"/></joint>"#,
                 r#"<link name="x"><collision><geometry><mesh filename="x.stl"/></geometry></collision></link>"#,

@@ -109,8 +109,7 @@ fn errors_name_the_line_and_the_file() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// `text` without its `<collision>` blocks (Romeo's are meshes, which this world does not
-/// read yet: issue 16, item 3).
+/// `text` without its `<collision>` blocks (not what these tests are about).
 fn without_collisions(text: &str) -> String {
     let mut out = String::new();
     let mut rest = text;
