@@ -52,6 +52,10 @@ struct RobotArgs {
     /// The robot config TOML (its `urdf` entry is used unless --model is given).
     #[arg(long)]
     config: Option<PathBuf>,
+    /// A folder holding ROS packages, for `package://PKG/…` collision meshes (repeatable;
+    /// searched in order, then `ROS_PACKAGE_PATH`, then the URDF's own ancestors named PKG).
+    #[arg(long = "package-path", value_name = "DIR")]
+    package_path: Vec<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -229,6 +233,8 @@ fn load_config(robot: &RobotArgs) -> CliResult<Config> {
         }
         (None, None) => Config::builtin()?,
     };
+    let mut config = config;
+    config.robot.config.package_path = robot.package_path.clone();
     if let Err(e) = SimulationSettings::for_config(&config) {
         return Err(match &robot.config {
             Some(cfg) => format!("{}: {e}", cfg.display()),

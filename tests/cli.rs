@@ -332,3 +332,78 @@ fn view_and_live_servers_report_bad_input_in_one_line() {
     assert!(err.contains("rapier"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A unit cube centred on the origin, binary STL.
+fn unit_cube_stl() -> Vec<u8> {
+    let c = |i: usize| [i & 1, (i >> 1) & 1, (i >> 2) & 1].map(|b| b as f32 - 0.5);
+    let quads =
+        [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let mut b = vec![0u8; 80];
+    b.extend(12u32.to_le_bytes());
+    for q in quads {
+        for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+            b.extend([0u8; 12]);
+            t.iter().flat_map(|&i| c(i)).for_each(|x| b.extend(x.to_le_bytes()));
+            b.extend([0u8; 2]);
+        }
+    }
+    b
+}
+
+#[test]
+fn package_path_finds_collision_meshes_for_the_rapier_world() {
+    let dir = std::env::temp_dir().join(format!("headsteer-cli-mesh-{}", std::process::id()));
+    let pkg = dir.join("share/cubepkg/meshes");
+    std::fs::create_dir_all(&pkg).unwrap();
+    std::fs::write(pkg.join("cube.stl"), unit_cube_stl()).unwrap();
+    let root = env!("CARGO_MANIFEST_DIR");
+    let urdf = std::fs::read_to_string(format!("{root}/models/hrp2c/hrp2c.urdf")).unwrap();
+    // The head's collision box, 0.2 × 0.18 × 0.21 m, becomes the unit cube mesh so scaled:
+    // the same solid. (Its visual, the same box, comes first in the file.)
+    let head = urdf.find(r#"<link name="HEAD_LINK1">"#).unwrap();
+    let boxed = r#"<collision>
+      <origin xyz="0.01 0 0.11" rpy="0 0 0"/>
+      <geometry><box size="0.2 0.18 0.21"/></geometry>"#;
+    let at = head + urdf[head..].find(boxed).unwrap();
+    let meshed = boxed.replace(
+        r#"<box size="0.2 0.18 0.21"/>"#,
+        r#"<mesh filename="package://cubepkg/meshes/cube.stl" scale="0.2 0.18 0.21"/>"#,
+    );
+    let text = format!("{}{meshed}{}", &urdf[..at], &urdf[at + boxed.len()..]);
+    let model = dir.join("hrp2c_mesh.urdf");
+    std::fs::write(&model, text).unwrap();
+    let config = format!("{root}/models/hrp2c/hrp2c.toml");
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", "--scenario", "look-under-table", "--world", "rapier", "--json"];
+        args.extend(["--config", &config, "--model", model.to_str().unwrap()]);
+        args.extend(extra);
+        Command::new(env!("CARGO_BIN_EXE_headsteer"))
+            .args(&args)
+            .env_remove("ROS_PACKAGE_PATH")
+            .output()
+            .unwrap()
+    };
+    // Not found: one line naming the URDF, the <mesh>'s line and the folders to give.
+    let out = run(&[]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    for part in ["hrp2c_mesh.urdf", "<mesh> in <link name=\"HEAD_LINK1\">", "--package-path"] {
+        assert!(err.contains(part), "'{part}' missing from: {err}");
+    }
+    // Found through --package-path: the head never touches anything, so the run is the
+    // built-in box's to the last bit.
+    let share = dir.join("share");
+    let meshed = run(&[
+        "--package-path",
+        dir.join("elsewhere").to_str().unwrap(),
+        "--package-path",
+        share.to_str().unwrap(),
+    ]);
+    assert!(meshed.status.success(), "{}", String::from_utf8_lossy(&meshed.stderr));
+    let boxed =
+        headsteer(&["run", "--scenario", "look-under-table", "--world", "rapier", "--json"]);
+    assert!(boxed.status.success());
+    assert_eq!(String::from_utf8(meshed.stdout).unwrap(), String::from_utf8(boxed.stdout).unwrap());
+    let _ = std::fs::remove_dir_all(&dir);
+}

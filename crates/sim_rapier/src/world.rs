@@ -146,6 +146,17 @@ pub enum Urdf<'a> {
     Text(&'a str),
     /// A URDF file.
     File(&'a Path),
+    /// URDF text already read from this file: meshes are found and errors named as for
+    /// [`Urdf::File`].
+    TextFrom(&'a str, &'a Path),
+}
+
+/// A URDF error prefixed with its file.
+fn in_file(r: Result<RobotDesc, SimError>, path: &Path) -> Result<RobotDesc, SimError> {
+    r.map_err(|e| match e {
+        SimError::Urdf(m) => SimError::Urdf(format!("{}: {m}", path.display())),
+        e => e,
+    })
 }
 
 /// Half size of the ground box, m (its top face is the plane z = 0).
@@ -204,13 +215,11 @@ impl World {
         };
         let desc = match urdf {
             Urdf::Text(t) => RobotDesc::from_text(t, &search(None)),
+            Urdf::TextFrom(t, p) => in_file(RobotDesc::from_text(t, &search(p.parent())), p),
             Urdf::File(p) => {
                 let text = std::fs::read_to_string(p)
                     .map_err(|e| SimError::Io { path: p.to_path_buf(), reason: e.to_string() })?;
-                RobotDesc::from_text(&text, &search(p.parent())).map_err(|e| match e {
-                    SimError::Urdf(m) => SimError::Urdf(format!("{}: {m}", p.display())),
-                    e => e,
-                })
+                in_file(RobotDesc::from_text(&text, &search(p.parent())), p)
             }
         }?;
         if !desc.inertia_repairs.is_empty() {

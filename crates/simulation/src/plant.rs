@@ -146,8 +146,12 @@ impl RapierPlant {
     ) -> Result<RapierPlant, SimulationError> {
         let names: Vec<String> = robot.model.joint_names().map(str::to_string).collect();
         let initial: BTreeMap<String, f64> = names.iter().cloned().zip(q.iter().copied()).collect();
-        let urdf = world_urdf.unwrap_or(&robot.urdf);
-        let world = World::new(Urdf::Text(urdf), settings, &initial, base, scene)?;
+        // The robot's own URDF: its meshes are relative to its file.
+        let urdf = match world_urdf {
+            Some(text) => Urdf::Text(text),
+            None => Urdf::TextFrom(&robot.urdf, &robot.config.urdf),
+        };
+        let world = World::new(urdf, settings, &initial, base, scene)?;
         let to_world =
             names.iter().map(|n| world.joint_index(n)).collect::<Result<Vec<usize>, _>>()?;
         let frames = &robot.config.frames;

@@ -41,9 +41,11 @@ impl Default for SimulationSettings {
 
 impl SimulationSettings {
     /// The defaults for a robot config: the world's settings from its `[simulation]` section
-    /// (over [`SimSettings::default`]), the rest as [`SimulationSettings::default`].
+    /// (over [`SimSettings::default`]) with the config's mesh search folders
+    /// (`package_path`), the rest as [`SimulationSettings::default`].
     pub fn for_config(config: &Config) -> Result<SimulationSettings, SimulationError> {
-        let world = SimSettings::from_toml_str(&config.robot.config.source)?;
+        let mut world = SimSettings::from_toml_str(&config.robot.config.source)?;
+        world.package_path = config.robot.config.package_path.clone();
         Ok(SimulationSettings { world, ..SimulationSettings::default() })
     }
 

@@ -1,6 +1,6 @@
 //! Mesh files and URIs: a unit cube in every format against its closed-form volume, cut and
 //! random bytes refused without a panic, URIs looked up in the documented order, and every
-//! mesh file that example-robot-data ships read (777: STL, 286 COLLADA, 81 OBJ).
+//! mesh file that example-robot-data ships read (777: 410 STL, 286 COLLADA, 81 OBJ).
 
 use std::path::{Path, PathBuf};
 

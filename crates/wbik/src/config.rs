@@ -81,6 +81,10 @@ pub struct RobotConfig {
     pub ik_limits_deg: BTreeMap<String, IkLimitDeg>,
     /// Sole size.
     pub feet: FeetConfig,
+    /// Package search folders for the URDF's collision meshes, for the simulated world
+    /// (`package://PKG/…` is `<dir>/PKG/…`; the command line's `--package-path`). Not read
+    /// from the TOML: empty after parsing.
+    pub package_path: Vec<PathBuf>,
     /// The whole TOML text, for the sections other crates own.
     pub source: String,
 }
@@ -120,6 +124,7 @@ impl RobotConfig {
             half_sitting_deg: raw.half_sitting,
             ik_limits_deg: raw.ik_limits,
             feet: raw.feet,
+            package_path: Vec::new(),
             source: text.to_string(),
         })
     }
