@@ -1,6 +1,7 @@
 //! `/cockpit.json`: everything static the page draws, as plain data (the page parses no URDF
-//! and no mesh format): the robot's visual shapes per link, the props, the head camera's
-//! optics, the sole size, the safe radius, and where the WebSocket server is.
+//! and no mesh format): the robot's visual shapes per link (a mesh as the triangles of its
+//! convex hull), the props, the head camera's optics, the sole size, the safe radius, and
+//! where the WebSocket server is.
 //! `web/README.md` documents the format.
 
 use serde_json::{Value, json};
@@ -57,14 +58,18 @@ pub fn cockpit_json(info: &CockpitInfo<'_>) -> Result<String, WebError> {
                 .robot
         }
     };
+    // Meshes are found as the Rapier world finds them.
+    let cfg = &config.robot.config;
+    let search =
+        urdf_load::MeshSearch::new(cfg.urdf.parent(), &cfg.package_path).with_ros_package_path();
     let links: Vec<Value> = robot
         .links
         .iter()
         .map(|l| {
             let shapes: Vec<Value> = if l.visual.is_empty() {
-                l.collision.iter().flat_map(collision_shapes).collect()
+                l.collision.iter().flat_map(|c| collision_shapes(c, &search)).collect()
             } else {
-                l.visual.iter().flat_map(|v| visual_shapes(v, &robot.materials)).collect()
+                l.visual.iter().flat_map(|v| visual_shapes(v, &robot.materials, &search)).collect()
             };
             json!({"name": l.name, "shapes": shapes})
         })
@@ -107,8 +112,15 @@ pub fn cockpit_json(info: &CockpitInfo<'_>) -> Result<String, WebError> {
 }
 
 /// A visual's shapes: boxes, cylinders and spheres as they are; a capsule as a cylinder and
-/// two spheres; meshes are not sent (yet).
-fn visual_shapes(v: &urdf_rs::Visual, materials: &[urdf_rs::Material]) -> Vec<Value> {
+/// two spheres; a mesh as its convex hull's triangles (`positions`, `indices`; scaled, f32
+/// values): a few hundred to a few thousand triangles where the file may hold 100 000, the
+/// solid the world collides with when it is a collision mesh of one hull. A mesh that
+/// cannot be found or read is left out with a warning (the page still steers).
+fn visual_shapes(
+    v: &urdf_rs::Visual,
+    materials: &[urdf_rs::Material],
+    search: &urdf_load::MeshSearch,
+) -> Vec<Value> {
     use urdf_rs::Geometry as G;
     let rgba = colour(v.material.as_ref(), materials);
     let (xyz, rpy) = (v.origin.xyz.0, v.origin.rpy.0);
@@ -133,19 +145,37 @@ fn visual_shapes(v: &urdf_rs::Visual, materials: &[urdf_rs::Material]) -> Vec<Va
             shape(json!({"type": "sphere", "radius": radius}), [0.0, 0.0, length / 2.0]),
             shape(json!({"type": "sphere", "radius": radius}), [0.0, 0.0, -length / 2.0]),
         ],
-        G::Mesh { .. } => Vec::new(),
+        G::Mesh { filename, scale } => {
+            let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
+            let hull = urdf_load::mesh::load(filename, scale, search, None)
+                .map_err(|e| e.to_string())
+                .and_then(|m| sim_rapier::mesh_hull(&m).map_err(|e| e.to_string()));
+            match hull {
+                Ok(h) => {
+                    let positions: Vec<f32> =
+                        h.vertices.iter().flatten().map(|x| *x as f32).collect();
+                    let indices: Vec<u32> = h.triangles.iter().flatten().copied().collect();
+                    let mesh = json!({"type": "mesh", "positions": positions, "indices": indices});
+                    vec![shape(mesh, [0.0; 3])]
+                }
+                Err(e) => {
+                    eprintln!("headsteer: cockpit: mesh left out: {e}");
+                    Vec::new()
+                }
+            }
+        }
     }
 }
 
 /// A collision's shapes, drawn in the default grey (a link without visuals).
-fn collision_shapes(c: &urdf_rs::Collision) -> Vec<Value> {
+fn collision_shapes(c: &urdf_rs::Collision, search: &urdf_load::MeshSearch) -> Vec<Value> {
     let visual = urdf_rs::Visual {
         name: None,
         origin: c.origin.clone(),
         geometry: c.geometry.clone(),
         material: None,
     };
-    visual_shapes(&visual, &[])
+    visual_shapes(&visual, &[], search)
 }
 
 /// A visual's colour: its own, else its named material's, else a light grey.
@@ -202,5 +232,48 @@ mod tests {
         let p = page(&config);
         assert_eq!(shapes(&p).len(), urdf.matches("<collision>").count());
         assert!(shapes(&p).iter().all(|s| s["rgba"] == json!([0.75, 0.76, 0.78, 1.0])));
+    }
+
+    #[test]
+    fn a_mesh_visual_is_sent_as_its_hull_triangles() {
+        let dir = std::env::temp_dir().join(format!("headsteer-cockpit-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // A unit cube centred on the origin, as OBJ quads.
+        let cube = "v -.5 -.5 -.5\nv .5 -.5 -.5\nv -.5 .5 -.5\nv .5 .5 -.5\nv -.5 -.5 .5\n\
+                    v .5 -.5 .5\nv -.5 .5 .5\nv .5 .5 .5\nf 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\n\
+                    f 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+        std::fs::write(dir.join("cube.obj"), cube).unwrap();
+        let mut config = Config::builtin().unwrap();
+        let body_visual = r#"<geometry><box size="0.18 0.25 0.215"/></geometry>"#;
+        assert!(config.robot.urdf.contains(body_visual));
+        config.robot.urdf = config.robot.urdf.replacen(
+            body_visual,
+            r#"<geometry><mesh filename="cube.obj" scale="0.18 0.25 0.215"/></geometry>"#,
+            1,
+        );
+        config.robot.config.urdf = dir.join("robot.urdf");
+        let p = page(&config);
+        let mesh = &p["links"][0]["shapes"][0];
+        assert_eq!(mesh["type"], "mesh");
+        let v: Vec<f64> =
+            mesh["positions"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        let t: Vec<usize> = mesh["indices"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap() as usize)
+            .collect();
+        assert_eq!((v.len(), t.len()), (8 * 3, 12 * 3), "the 8 corners, 12 triangles");
+        // Volume by the divergence theorem: the box's, 0.18 · 0.25 · 0.215 m³ (f32 corners).
+        let p3 = |i: usize| nalgebra::Vector3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+        let vol: f64 =
+            t.chunks(3).map(|c| p3(c[0]).dot(&p3(c[1]).cross(&p3(c[2])))).sum::<f64>() / 6.0;
+        assert!((vol - 0.18 * 0.25 * 0.215).abs() < 1e-8, "{vol}");
+        assert_eq!(mesh["xyz"], json!([0.0, 0.0, 0.1825]));
+        // Not found: left out, the rest still sent.
+        config.robot.config.urdf = dir.join("elsewhere/robot.urdf");
+        let q = page(&config);
+        assert_eq!(shapes(&q).len(), shapes(&p).len() - 1);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -64,7 +64,7 @@ mod world;
 pub use camera::{CameraSettings, CameraSettingsBuilder, Image};
 pub use error::SimError;
 pub use measurement::{Fall, FallReason, FootContact, Measurement};
-pub use mesh_shape::ConvexPart;
+pub use mesh_shape::{ConvexPart, mesh_hull};
 pub use robot::CollisionShape;
 pub use scene::{Prop, PropKind, Scene, SceneBuilder};
 pub use settings::{GainRule, Gains, SimSettings, SimSettingsBuilder};

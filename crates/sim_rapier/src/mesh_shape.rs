@@ -129,3 +129,13 @@ pub(crate) fn mesh_shape(mesh: &urdf_load::Mesh) -> Result<MeshShape, String> {
     }
     Ok(MeshShape { shape: SharedShape::compound(shapes), parts })
 }
+
+/// The convex hull of a mesh (vertices rounded to f32, as the world holds them): what the
+/// world collides with when one hull fits, and what the cockpit draws for a mesh.
+pub fn mesh_hull(mesh: &urdf_load::Mesh) -> Result<ConvexPart, crate::SimError> {
+    let points: Vec<[f64; 3]> =
+        mesh.vertices.iter().map(|v| v.map(|x| f64::from(x as f32))).collect();
+    let (vertices, triangles) = crate::hull::convex_hull(&points)
+        .map_err(|e| crate::SimError::Urdf(format!("mesh ({mesh}) has no convex hull: {e}")))?;
+    Ok(ConvexPart { vertices, triangles })
+}
