@@ -15,6 +15,9 @@ use nalgebra::Vector3;
 
 type V = Vector3<f64>;
 
+/// Hull vertices and triangles.
+pub(crate) type Hull = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+
 struct Face {
     v: [u32; 3],
     n: V,
@@ -26,7 +29,7 @@ struct Face {
 
 /// Hull vertices (a subset of `points`, in order of first use) and triangles wound
 /// counter-clockwise seen from outside.
-pub(crate) fn convex_hull(points: &[[f64; 3]]) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>), String> {
+pub(crate) fn convex_hull(points: &[[f64; 3]]) -> Result<Hull, String> {
     let p: Vec<V> = points.iter().map(|q| V::from(*q)).collect();
     let (vertices, triangles) = quickhull(&p)?;
     Ok((vertices.iter().map(|v| [v.x, v.y, v.z]).collect(), triangles))
@@ -73,10 +76,11 @@ fn quickhull(p: &[V]) -> Result<(Vec<V>, Vec<[u32; 3]>), String> {
     let new_face = |v: [u32; 3], faces: &mut Vec<Face>, edges: &mut BTreeMap<(u32, u32), usize>| {
         let (a, b, c) = (p[v[0] as usize], p[v[1] as usize], p[v[2] as usize]);
         let n = (b - a).cross(&(c - a));
-        if !(n.norm() > 0.0) {
+        let area2 = n.norm();
+        if area2.is_nan() || area2 == 0.0 {
             return Err("a hull face of no area".to_string());
         }
-        let n = n / n.norm();
+        let n = n / area2;
         let k = faces.len();
         for e in 0..3 {
             if edges.insert((v[e], v[(e + 1) % 3]), k).is_some() {

@@ -226,7 +226,7 @@ fn geometry(g: &Element, m: &Matrix4<f64>, soup: &mut Soup) -> Result<(), String
                     Some(e) => numbers(e, "p")?,
                     None => Vec::new(),
                 };
-                if idx.len() % (3 * stride) != 0 {
+                if !idx.len().is_multiple_of(3 * stride) {
                     return Err(format!("COLLADA geometry '{id}': <p> of <triangles> cut short"));
                 }
                 for t in 0..idx.len() / (3 * stride) {
