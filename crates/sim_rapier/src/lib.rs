@@ -13,6 +13,10 @@
 //! ignored, movable mimic joints locked at their reference ([`World::locked_mimic_joints`]),
 //! and every link whose inertia is not physical given the nearest valid one (principal axes
 //! kept), printed in one warning on stderr and listed by [`World::inertia_repairs`].
+//! Collision meshes (STL, OBJ, COLLADA; `package://` looked up in
+//! [`SimSettings::package_path`], then `ROS_PACKAGE_PATH`, then the URDF's ancestors) become
+//! convex hulls, or V-HACD decompositions where a closed mesh's hull holds more than twice
+//! its volume; [`World::collision_shapes`] lists every shape with its triangles.
 //!
 //! Frames and units: world z up, x forward, y left; the ground is the plane z = 0 (a 100 m
 //! square); SI units, angles in radians; poses are nalgebra `Isometry3<f64>` (Rapier's f32
