@@ -476,8 +476,11 @@ fn a_run_with_the_head_camera_logs_decodable_images_and_replays() {
             Config::builtin().unwrap(),
             &s,
             World::Rapier,
-            Some(&path),
-            Some(headsteer::ImageSettings::default()),
+            &headsteer::RunOptions {
+                log: Some(&path),
+                camera: Some(headsteer::ImageSettings::default()),
+                operator: false,
+            },
             |_| {},
             &mut [],
         )

@@ -42,13 +42,14 @@ impl Default for SimulationSettings {
 impl SimulationSettings {
     /// The defaults for a robot config: the world's settings from its `[simulation]` section
     /// over [`SimSettings::for_robot`] (the feet are the links carrying the config's sole
-    /// frames; gains the section does not give are derived from the robot), the rest as
-    /// [`SimulationSettings::default`].
+    /// frames; gains the section does not give are derived from the robot) with the config's
+    /// mesh search folders (`package_path`), the rest as [`SimulationSettings::default`].
     pub fn for_config(config: &Config) -> Result<SimulationSettings, SimulationError> {
         let c = &config.robot.config;
         let left = c.frame_on_link(&c.frames.left_sole).0;
         let right = c.frame_on_link(&c.frames.right_sole).0;
-        let world = SimSettings::from_robot_toml(&c.source, [&left, &right])?;
+        let mut world = SimSettings::from_robot_toml(&c.source, [&left, &right])?;
+        world.package_path = c.package_path.clone();
         Ok(SimulationSettings { world, ..SimulationSettings::default() })
     }
 
