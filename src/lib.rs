@@ -42,5 +42,6 @@ pub use simulation as sim;
 pub use jerk_filter;
 pub use sim_rapier;
 pub use stepper;
+pub use urdf_load;
 pub use wbik;
 pub use zmp_preview;

@@ -66,6 +66,9 @@ enum RobotCmd {
     Init {
         /// The robot's URDF.
         urdf: PathBuf,
+        /// A folder holding ROS packages, for `package://PKG/…` meshes (repeatable).
+        #[arg(long = "package-path", value_name = "DIR")]
+        package_path: Vec<PathBuf>,
     },
 }
 
@@ -242,17 +245,22 @@ enum Cmd {
 }
 
 /// The config `headsteer robot init` guesses for `urdf`, loaded, and its notes.
-fn guessed_config(urdf: &Path) -> CliResult<(Config, Vec<String>)> {
+fn guessed_config(
+    urdf: &Path,
+    package_path: &[PathBuf],
+) -> CliResult<(Config, headsteer::robot_init::Guess)> {
     let text = std::fs::read_to_string(urdf).map_err(|e| format!("{}: {e}", urdf.display()))?;
     let name = urdf.file_name().map_or("robot.urdf".into(), |n| n.to_string_lossy().to_string());
-    let guess = headsteer::robot_init::guess(&text, &name)
+    let search =
+        headsteer::urdf_load::MeshSearch::new(urdf.parent(), package_path).with_ros_package_path();
+    let guess = headsteer::robot_init::guess(&text, &name, Some(&search))
         .map_err(|e| format!("{}: {e}", urdf.display()))?;
     let config = headsteer::wbik::RobotConfig::from_toml_str(&guess.toml, urdf.parent())
         .and_then(|c| headsteer::wbik::Robot::from_parts(&text, c))
         .map_err(|e| format!("{}: the guessed config: {e}", urdf.display()))?;
     let config = Config::from_robot(config)
         .map_err(|e| format!("{}: the guessed config: {e}", urdf.display()))?;
-    Ok((config, guess.notes))
+    Ok((config, guess))
 }
 
 /// The robot config of `--model`/`--config`, every section checked now, whichever world
@@ -262,7 +270,8 @@ fn load_config(robot: &RobotArgs) -> CliResult<Config> {
         (Some(urdf), Some(cfg)) => Config::load_with_urdf(urdf, cfg)?,
         (None, Some(cfg)) => Config::load(cfg)?,
         (Some(urdf), None) => {
-            let (config, notes) = guessed_config(urdf)?;
+            let (config, guess) = guessed_config(urdf, &robot.package_path)?;
+            let notes = guess.notes;
             eprintln!(
                 "headsteer: no --config: using the config guessed from {} (`headsteer robot \
                  init` prints it){}",
@@ -329,13 +338,9 @@ fn run_one(
     Ok(summary)
 }
 
-fn robot_init(urdf: &Path) -> CliResult<()> {
-    let text = std::fs::read_to_string(urdf).map_err(|e| format!("{}: {e}", urdf.display()))?;
-    let name = urdf.file_name().map_or("robot.urdf".into(), |n| n.to_string_lossy().to_string());
-    let guess = headsteer::robot_init::guess(&text, &name)
-        .map_err(|e| format!("{}: {e}", urdf.display()))?;
+fn robot_init(urdf: &Path, package_path: &[PathBuf]) -> CliResult<()> {
     // The guess must load as it is written (the same checks as any config).
-    guessed_config(urdf)?;
+    let (_, guess) = guessed_config(urdf, package_path)?;
     for n in &guess.notes {
         eprintln!("headsteer: note: {n}");
     }
@@ -868,7 +873,9 @@ fn main() -> ExitCode {
         Some(Cmd::Mouse { keyboard, evdev, spacenavd, config, prefix }) => {
             run_mouse(keyboard, evdev, spacenavd, config, prefix)
         }
-        Some(Cmd::Robot { cmd: RobotCmd::Init { urdf } }) => robot_init(&urdf),
+        Some(Cmd::Robot { cmd: RobotCmd::Init { urdf, package_path } }) => {
+            robot_init(&urdf, &package_path)
+        }
         Some(Cmd::Model { robot }) => {
             load_config(&robot).and_then(|c| model_summary(&c).map_err(Into::into))
         }

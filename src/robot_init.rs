@@ -17,8 +17,8 @@
 //! - **stepping**: the paper's HRP-2 values scaled by leg length (lengths along the walk) and
 //!   hip width (lateral ones); the step yaw by the hip yaw range ([`controller::fit`]).
 //!
-//! Meshes are not read here: a foot or head with only mesh collisions is placed from its link
-//! frames and inertia, and the guess says so.
+//! Collision meshes are read (their vertices are the geometry); a body whose meshes cannot be
+//! found is placed from its link frames and inertia, and the guess says so.
 
 use std::fmt::Write as _;
 
@@ -124,7 +124,14 @@ fn fmt3(v: &Vector3<f64>) -> String {
 }
 
 /// Guesses a config for the URDF `text`; `urdf_name` is what the config's `urdf` key says.
-pub fn guess(text: &str, urdf_name: &str) -> Result<Guess, InitError> {
+/// Collision meshes are read through `meshes` (relative to the URDF's folder, package
+/// folders, `ROS_PACKAGE_PATH`); without it, or when one is missing, a body is placed from
+/// its primitive shapes and frames, and the guess says so.
+pub fn guess(
+    text: &str,
+    urdf_name: &str,
+    meshes: Option<&urdf_load::MeshSearch>,
+) -> Result<Guess, InitError> {
     let parsed = urdf_load::read(text).map_err(|e| wbik::ModelError::Urdf(e.to_string()))?;
     let model = Model::from_urdf_str(text)?;
     let mut notes = Vec::new();
@@ -140,12 +147,22 @@ pub fn guess(text: &str, urdf_name: &str) -> Result<Guess, InitError> {
         let body = model.frames()[f.0].body;
         let at = *data.frame_pose(f);
         for c in &link.collision {
-            match shape_points(&c.geometry) {
-                Some(pts) => {
-                    let o = at * pose_of(&c.origin);
-                    geo[body].points.extend(pts.iter().map(|p| o * p));
+            let o = at * pose_of(&c.origin);
+            match (shape_points(&c.geometry), &c.geometry, meshes) {
+                (Some(pts), _, _) => geo[body].points.extend(pts.iter().map(|p| o * p)),
+                (None, urdf_rs::Geometry::Mesh { filename, scale }, Some(search)) => {
+                    let scale = scale.map_or([1.0; 3], |s| s.0);
+                    match urdf_load::mesh::load(filename, scale, search, None) {
+                        Ok(m) => geo[body]
+                            .points
+                            .extend(m.vertices.iter().map(|v| o * Point3::from(Vector3::from(*v)))),
+                        Err(e) => {
+                            notes.push(format!("link '{}': {e}", link.name));
+                            geo[body].meshes += 1;
+                        }
+                    }
                 }
-                None => geo[body].meshes += 1,
+                _ => geo[body].meshes += 1,
             }
         }
         if link.inertial.mass.value > 0.0 {

@@ -10,8 +10,12 @@ use headsteer::robot_init::guess;
 use headsteer::wbik::{Data, Robot, RobotConfig};
 use headsteer::{Config, wbik};
 
+fn search(dir: &std::path::Path) -> headsteer::urdf_load::MeshSearch {
+    headsteer::urdf_load::MeshSearch::new(Some(dir), &[])
+}
+
 fn guessed(text: &str, name: &str, dir: &std::path::Path) -> Robot {
-    let g = guess(text, name).unwrap();
+    let g = guess(text, name, Some(&search(dir))).unwrap();
     let config = RobotConfig::from_toml_str(&g.toml, Some(dir)).unwrap();
     Robot::from_parts(text, config).unwrap()
 }
@@ -66,7 +70,7 @@ fn hrp2c_guess_matches_the_hand_made_config() {
     assert_eq!(link, "HEAD_LINK1");
     assert!((at.translation.vector - nalgebra::Vector3::new(0.11, 0.0, 0.1)).norm() < 1e-3);
     // The paper's stepping values, unscaled on the paper's robot.
-    let toml = guess(&hand.urdf, "hrp2c.urdf").unwrap().toml;
+    let toml = guess(&hand.urdf, "hrp2c.urdf", None).unwrap().toml;
     let guessed = headsteer::stepper::StepperParams::from_toml_str(&toml).unwrap();
     let paper = headsteer::stepper::StepperParams::from_toml_str(&hand.config.source).unwrap();
     for (a, b) in [
@@ -117,9 +121,9 @@ fn romeo_guess_stands() {
 #[test]
 fn a_urdf_without_legs_is_refused_in_words() {
     let arm = r#"<robot name="arm"><link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link><link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link><joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
-    let e = guess(arm, "arm.urdf").unwrap_err().to_string();
+    let e = guess(arm, "arm.urdf", None).unwrap_err().to_string();
     assert!(e.starts_with("no humanoid found"), "{e}");
-    assert!(guess("<robot", "x.urdf").is_err());
+    assert!(guess("<robot", "x.urdf", None).is_err());
 }
 
 #[test]
