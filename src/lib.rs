@@ -24,9 +24,9 @@ pub use run::{
 
 pub use controller::{
     AXES, Command, CommandError, Config, Controller, ControllerError, ControllerSettings, Event,
-    Fall, FnObserver, KINEMATIC, Kinematic, Observation, Observer, ObserverError, Plant, Recorder,
-    RunError, Runner, Scenario, Stabilizer, StabilizerSettings, State, Summary, Tick, random,
-    run_kinematic,
+    Fall, FnObserver, Goal, KINEMATIC, Kinematic, Observation, Observer, ObserverError, Operator,
+    PassMark, Plant, Recorder, RunError, Runner, Scenario, Stabilizer, StabilizerSettings, State,
+    Summary, Tick, random, run_kinematic,
 };
 pub use runlog::{LogError, LogSettings, Logger, RunInfo};
 pub use simulation::{

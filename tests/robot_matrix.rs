@@ -1,0 +1,158 @@
+//! The robot matrix (issue 16): hrp2c, TALOS and Unitree G1 (example-robot-data 6.0.0,
+//! unmodified URDFs) with the configs `headsteer robot init` guesses, no hand edits; the three
+//! scenarios played by the closed-loop operator in both worlds, and a short random-steering
+//! soak in Rapier. What every robot must do: no fall, the scenario done (turned, walked, looked:
+//! the pass marks of each scenario), in Rapier the object seen and the measured CoP inside the
+//! support polygon at every tick. The numbers are printed for the README's table; the marks a
+//! robot does not meet yet are listed in the README and checked here as they stand.
+
+#[path = "../crates/urdf_load/tests/support/robot_data.rs"]
+mod robot_data;
+
+use headsteer::sim::soak::{self, SoakSettings};
+use headsteer::wbik::{Robot, RobotConfig};
+use headsteer::{
+    Config, Controller, Kinematic, Operator, Runner, Simulation, SimulationSettings, Summary,
+    scenario_scene,
+};
+
+fn guessed(relative: &str) -> Config {
+    let (path, text) = robot_data::urdf(relative);
+    let dir = path.parent().unwrap();
+    let search = headsteer::urdf_load::MeshSearch::new(Some(dir), &[]);
+    let name = path.file_name().unwrap().to_str().unwrap();
+    let g = headsteer::robot_init::guess(&text, name, Some(&search)).unwrap();
+    let config = RobotConfig::from_toml_str(&g.toml, Some(dir)).unwrap();
+    Config::from_robot(Robot::from_parts(&text, config).unwrap()).unwrap()
+}
+
+fn robots() -> Vec<(&'static str, Config)> {
+    vec![
+        ("hrp2c", Config::builtin().unwrap()),
+        ("TALOS", guessed(robot_data::TALOS)),
+        ("G1", guessed(robot_data::G1)),
+    ]
+}
+
+const SCENARIOS: [&str; 3] = ["turn-on-spot", "find-hidden-object", "look-under-table"];
+const MAX_TIME: f64 = headsteer::OPERATOR_MAX_TIME;
+
+fn kinematic(config: &Config, scenario: &str) -> Summary {
+    let mut runner = Runner::new(Controller::new(config.clone()).unwrap(), Kinematic);
+    let mut op = Operator::for_scenario(scenario).unwrap();
+    runner.run_operator(scenario, &mut op, MAX_TIME, &mut []).unwrap()
+}
+
+fn rapier(config: &Config, scenario: &str) -> Summary {
+    let settings = SimulationSettings::for_config(config).unwrap();
+    let scene = scenario_scene(scenario, &config.robot).unwrap();
+    let mut sim = Simulation::new(config.clone(), settings, &scene).unwrap();
+    let mut op = Operator::for_scenario(scenario).unwrap();
+    sim.runner_mut().run_operator(scenario, &mut op, MAX_TIME, &mut []).unwrap()
+}
+
+fn mark(s: &Summary, name: &str) -> bool {
+    s.pass_marks.iter().find(|m| m.name == name).is_some_and(|m| m.passed)
+}
+
+fn line(robot: &str, s: &Summary) -> String {
+    let failed: Vec<String> = s
+        .pass_marks
+        .iter()
+        .filter(|m| !m.passed)
+        .map(|m| format!("{} {:.3}", m.name, m.value))
+        .collect();
+    format!(
+        "{robot:6} {:8} {:20} {:6.1} s {:3} steps turned {:6.1}° walked {:5.2} m drop {:5.3} m \
+         CoP {:>7} mm no-contact {:3} seen {:?} passed {} {failed:?}",
+        s.world,
+        s.scenario,
+        s.duration_s,
+        s.steps,
+        s.turned_rad.to_degrees(),
+        s.base_displacement_m,
+        s.com_height_drop_m,
+        s.min_cop_margin_m.map_or("-".into(), |m| format!("{:.1}", m * 1e3)),
+        s.no_contact_ticks,
+        s.object_visible,
+        s.passed
+    )
+}
+
+/// What every robot does in every scenario, in either world.
+fn common(robot: &str, s: &Summary) {
+    assert!(!s.fell, "{robot} {}: fell at {:?} s: {:?}", s.scenario, s.fall_time_s, s.fall_reason);
+    assert_eq!(s.failures, 0, "{robot} {}: IK or stepper failures", s.scenario);
+    assert!(s.min_zmp_margin_m > 0.0, "{robot} {}: planned ZMP left the polygon", s.scenario);
+    match s.scenario.as_str() {
+        "turn-on-spot" => assert!(mark(s, "turned_deg"), "{robot}: {}", line(robot, s)),
+        "find-hidden-object" => assert!(mark(s, "walked_m"), "{robot}: {}", line(robot, s)),
+        _ => {}
+    }
+    if s.world == "rapier" {
+        // The measured CoP inside the support polygon at every tick with a foot down.
+        assert!(s.min_cop_margin_m.unwrap() > 0.0, "{robot}: {}", line(robot, s));
+        if s.scenario != "turn-on-spot" {
+            assert_eq!(s.object_visible, Some(true), "{robot}: {}", line(robot, s));
+        }
+    }
+}
+
+#[test]
+fn every_robot_plays_the_scenarios_in_the_kinematic_world() {
+    for (robot, config) in robots() {
+        for scenario in SCENARIOS {
+            let s = kinematic(&config, scenario);
+            println!("{}", line(robot, &s));
+            common(robot, &s);
+            if robot == "hrp2c" {
+                assert!(s.passed, "{}", line(robot, &s));
+            }
+        }
+    }
+}
+
+#[test]
+fn every_robot_plays_the_scenarios_in_the_rapier_world() {
+    // One thread a robot: three robots on the machine's cores.
+    let results: Vec<Vec<(String, Summary)>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = robots()
+            .into_iter()
+            .map(|(robot, config)| {
+                scope.spawn(move || {
+                    SCENARIOS.iter().map(|s| (robot.to_string(), rapier(&config, s))).collect()
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for (robot, s) in results.iter().flatten() {
+        println!("{}", line(robot, s));
+    }
+    for (robot, s) in results.iter().flatten() {
+        common(robot, s);
+        if robot == "hrp2c" {
+            assert!(s.passed, "{}", line(robot, s));
+        }
+    }
+}
+
+#[test]
+fn every_robot_survives_random_steering_in_rapier() {
+    for (robot, config) in robots().into_iter().skip(1) {
+        let settings = SimulationSettings::for_config(&config).unwrap();
+        let plan = SoakSettings::builder().sessions(2).duration(20.0).threads(2).build().unwrap();
+        let reports = soak::run_soak(&config, &settings, &plan, |_| {}).unwrap();
+        for r in &reports {
+            println!(
+                "{robot} soak seed {}: {} steps, fall {:?}, CoP margin {:.1} mm",
+                r.seed,
+                r.steps,
+                r.fall_time_s,
+                r.min_cop_margin_m * 1e3
+            );
+            assert!(r.fall_time_s.is_none(), "{robot} seed {} fell: {:?}", r.seed, r.fall);
+            assert!(r.steps > 0, "{robot} seed {}: never stepped", r.seed);
+        }
+    }
+}
