@@ -14,6 +14,7 @@ use zmp_preview::{Foot, Footstep};
 
 use crate::convert;
 use crate::errors;
+use crate::overrides;
 
 /// Names of the stepping phases, indexed by the codes of ``Controller.run``'s ``phase``.
 pub fn phase_names() -> Vec<&'static str> {
@@ -38,6 +39,18 @@ pub fn load_config(model: Option<&str>, config: Option<&str>) -> PyResult<Config
         }
     };
     r.map_err(errors::controller)
+}
+
+/// As [`load_config`], with `overrides` (a dict of config sections) merged in and checked
+/// (see [`crate::overrides`]); `build`: also build a controller to check it.
+pub fn load_config_with(
+    model: Option<&str>,
+    config: Option<&str>,
+    overrides: Option<&Bound<'_, PyAny>>,
+    build: bool,
+) -> PyResult<Config> {
+    let table = overrides::from_py(overrides)?;
+    overrides::apply(load_config(model, config)?, &table, build)
 }
 
 fn footsteps<'py>(py: Python<'py>, steps: &[Footstep]) -> Bound<'py, PyArray2<f64>> {
@@ -111,6 +124,10 @@ fn state_dict<'py>(py: Python<'py>, s: &State) -> PyResult<Bound<'py, PyDict>> {
 ///
 /// ``model`` is a URDF path and ``config`` a robot TOML path; neither → the built-in
 /// HRP-2-class robot, ``config`` alone → the URDF it names. The robot starts in half-sitting.
+/// ``overrides``: a dict of config sections (``stepping``, ``controller``, ``ik_limits``,
+/// ``simulation``) merged into the config, e.g. ``{"stepping": {"safe_radius": 0.05}}``,
+/// checked as the TOML file is (an unknown key, a wrong type or an out-of-range value raises
+/// ``ConfigError`` naming the key).
 ///
 /// A command is 6 numbers in [-1, 1]: x, y, z (forward, left, up) and roll, pitch, yaw
 /// (about those axes, pitch positive nose down, yaw positive left), in the head's own frame.
@@ -124,9 +141,14 @@ pub struct Controller {
 #[pymethods]
 impl Controller {
     #[new]
-    #[pyo3(signature = (model = None, config = None))]
-    fn new(model: Option<&str>, config: Option<&str>) -> PyResult<Controller> {
-        let inner = RsController::new(load_config(model, config)?).map_err(errors::controller)?;
+    #[pyo3(signature = (model = None, config = None, overrides = None))]
+    fn new(
+        model: Option<&str>,
+        config: Option<&str>,
+        overrides: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Controller> {
+        let config = load_config_with(model, config, overrides, false)?;
+        let inner = RsController::new(config).map_err(errors::controller)?;
         Ok(Controller { inner: Runner::new(inner, Kinematic) })
     }
 

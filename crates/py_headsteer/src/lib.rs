@@ -13,7 +13,9 @@ mod filter;
 mod ik;
 mod log;
 mod model;
+mod overrides;
 mod preview;
+mod session;
 mod simulation;
 
 use pyo3::prelude::*;
@@ -33,6 +35,10 @@ fn _headsteer(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(controller::scenario, m)?)?;
     m.add_function(wrap_pyfunction!(controller::scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_log, m)?)?;
+    m.add_function(wrap_pyfunction!(session::run_session, m)?)?;
+    m.add_function(wrap_pyfunction!(session::check_config, m)?)?;
+    m.add_function(wrap_pyfunction!(session::random_steering, m)?)?;
+    m.add_function(wrap_pyfunction!(session::random_pushes, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -13,7 +13,7 @@ use simulation::{
     scene_by_name,
 };
 
-use crate::controller::{event_dict, load_config, phase_code, phase_names};
+use crate::controller::{event_dict, load_config_with, phase_code, phase_names};
 use crate::convert;
 use crate::errors;
 
@@ -105,7 +105,7 @@ fn run_ticks(
 /// A simulation error as a Python exception: the controller's through its own mapping, bad
 /// world or loop settings as ``ConfigError``, an unreadable world URDF as ``ModelError``,
 /// everything else the world refused as ``SimulationError``.
-fn sim_error(e: SimulationError) -> PyErr {
+pub fn sim_error(e: SimulationError) -> PyErr {
     match e {
         SimulationError::Controller(c) => errors::controller(c),
         SimulationError::Settings(_) => errors::config_message(&e.to_string()),
@@ -205,6 +205,7 @@ fn run_dict<'py>(py: Python<'py>, sim: &RsSimulation, run: &Run) -> PyResult<Bou
 /// built-in scenario's name (its scene: ``"find-hidden-object"`` → ``"hidden-object"``,
 /// ``"look-under-table"`` → ``"under-table"``, ``"turn-on-spot"`` → ``"empty"``). When the
 /// scene has a prop ``"object"``, its visibility to the head camera is tracked.
+/// ``overrides``: config sections merged into the config, as for ``Controller``.
 ///
 /// The robot starts standing in half-sitting at the origin, at rest. Units SI (m, N, s,
 /// rad); world frame z up, x forward, the ground z = 0.
@@ -233,17 +234,18 @@ impl Simulation {
 #[pymethods]
 impl Simulation {
     #[new]
-    #[pyo3(signature = (model = None, config = None, scene = None, camera = false))]
+    #[pyo3(signature = (model = None, config = None, scene = None, camera = false, overrides = None))]
     fn new(
         py: Python<'_>,
         model: Option<&str>,
         config: Option<&str>,
         scene: Option<&str>,
         camera: bool,
+        overrides: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Simulation> {
         let name = scene.unwrap_or("empty").to_string();
         let the_scene = scene_by_name(&name).map_err(sim_error)?;
-        let config = load_config(model, config)?;
+        let config = load_config_with(model, config, overrides, false)?;
         let mut settings = SimulationSettings::for_config(&config).map_err(sim_error)?;
         // The head camera's image in every observation and so in logs (10 Hz of sim time).
         settings.image = camera.then(ImageSettings::default);

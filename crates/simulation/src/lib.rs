@@ -14,12 +14,14 @@
 //! - [`Trajectory`]: a measured run as columns (an observer).
 //! - [`scene_by_name`], [`scenario_scene`]: the scenarios' preset scenes.
 //! - [`soak`]: seeded random steering sessions with shoves.
+//! - [`session`]: one such session as one flat record, for parameter sweeps.
 //!
 //! Frames and units: world z up, x forward, SI, radians; the ground is z = 0. Deterministic:
 //! the same config, scene and commands give bit-identical trajectories.
 
 mod plant;
 mod scenes;
+pub mod session;
 mod simulation;
 pub mod soak;
 mod trajectory;
