@@ -88,11 +88,11 @@ pub struct SessionRecord {
     pub pushes: usize,
     /// Of the ticks with the mouse deflected, the fraction in which the head target did not
     /// follow it: held by the stepper (stopping, straightening, stepping, recovering) or on
-    /// its leash to the head.
+    /// its linear leash to the controller's head.
     pub head_held_fraction: f64,
-    /// How much of the commanded head translation the head made: the sum over ticks of the
-    /// head's displacement along the commanded one, over the sum of the commanded
-    /// displacements (1: followed fully; 0: never moved).
+    /// How much of the commanded head translation the controller's head made: the sum over
+    /// ticks of its displacement along the commanded one (at most the commanded length), over
+    /// the sum of the commanded lengths (1: followed fully; 0: never moved).
     pub head_follow_ratio: f64,
     /// Mean distance between the head target and the achieved head (measured in the Rapier
     /// world, planned in the kinematic one) over the steering ticks, m.
@@ -205,13 +205,16 @@ impl Meter {
             .map_err(|e| SimulationError::Settings(format!("session recorder: {e}")))?;
         let s = tick.state;
         let c = &config.controller;
+        // The controller's own head (what its leash and the user's motion act on) and the
+        // achieved one (measured in the Rapier world) for the tracking error.
+        let planned = s.head.translation.vector;
         let head = self.achieved_head(config, s, tick.observation);
         let base = tick.observation.map_or(&s.base, |o| &o.base);
         let up = base.rotation * Vector3::z();
         self.max_tilt = self.max_tilt.max(up.z.clamp(-1.0, 1.0).acos());
 
         // What the user asked the head to do this tick, in the world (the head's frame at
-        // the previous target's orientation, as the controller integrates it).
+        // the target's orientation, as the controller integrates it).
         let f = s.filtered;
         let active = s.input.iter().any(|a| a.abs() > ACTIVE_COMMAND);
         let wanted =
@@ -228,7 +231,9 @@ impl Meter {
         let n = wanted.norm();
         if n > 0.0 {
             self.commanded += n;
-            self.followed += (head - self.prev_head).dot(&wanted) / n;
+            // Capped at the commanded length: the body carrying the head further (a turn of
+            // the neck, a step) is not the head following.
+            self.followed += ((planned - self.prev_head).dot(&wanted) / n).min(n);
         }
         if steering {
             let e = (s.head_target.translation.vector - head).norm();
@@ -255,7 +260,7 @@ impl Meter {
                 _ => {}
             }
         }
-        self.prev_head = head;
+        self.prev_head = planned;
         self.prev_target = s.head_target.translation.vector;
         self.prev_phase = s.phase;
         Ok(())

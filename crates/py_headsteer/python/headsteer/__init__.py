@@ -4,7 +4,9 @@ The Rust core as numpy-friendly Python classes: ``RobotModel`` (URDF model, kine
 ``MinJerkFilter`` (the 6D input filter), ``PreviewController`` (Kajita ZMP preview control),
 ``WholeBodyIk`` (the paper's strict-priority IK), ``Controller`` (the composed controller;
 ``scenario(name)`` gives the paper's scripted inputs, ``read_log(path)`` reads a run's
-MCAP log) and ``Simulation`` (the controller driving a Rapier-simulated robot). Units SI
+MCAP log) and ``Simulation`` (the controller driving a Rapier-simulated robot). Both take
+``overrides`` of the robot config; ``run_session`` runs one seeded random-steering session
+as one record, and ``headsteer.sweep`` sweeps parameters over many of them on Ray. Units SI
 (m, kg, s, rad); world z up, x forward. Errors derive from ``HeadsteerError``.
 """
 
@@ -24,7 +26,11 @@ from ._headsteer import (
     SolverError,
     WholeBodyIk,
     __version__,
+    check_config,
+    random_pushes,
+    random_steering,
     read_log,
+    run_session,
     scenario,
     scenarios,
 )
@@ -49,7 +55,11 @@ __all__ = [
     "WholeBodyIK",
     "WholeBodyIk",
     "__version__",
+    "check_config",
+    "random_pushes",
+    "random_steering",
     "read_log",
+    "run_session",
     "scenario",
     "scenarios",
 ]

@@ -9,6 +9,8 @@ import numpy.typing as npt
 F64 = npt.NDArray[np.float64]
 ArrayIn = npt.NDArray[np.float64] | Sequence[float] | Sequence[Sequence[float]]
 Path = str | os.PathLike[str]
+#: Robot-config overrides: {"stepping" | "controller" | "ik_limits" | "simulation": {key: value}}.
+Overrides = dict[str, dict[str, object]]
 
 __version__: str
 
@@ -270,7 +272,13 @@ class RunResult(TypedDict):
 class Controller:
     """The paper's controller: filter, stepper, head rate control, strict IK, preview walking."""
 
-    def __init__(self, model: str | None = None, config: str | None = None) -> None: ...
+    def __init__(
+        self,
+        model: str | None = None,
+        config: str | None = None,
+        overrides: Overrides | None = None,
+    ) -> None:
+        """``overrides``: config sections merged in and checked as the TOML is."""
     @property
     def joint_names(self) -> list[str]: ...
     @property
@@ -325,6 +333,7 @@ class Simulation:
         config: str | None = None,
         scene: str | None = None,
         camera: bool = False,
+        overrides: Overrides | None = None,
     ) -> None:
         """``camera``: render the head camera's image (160 x 120, 10 Hz of sim time) into
         every observation, so ``run(log=...)`` records ``/camera/head/image``."""
@@ -365,3 +374,60 @@ def scenarios() -> list[str]: ...
 def read_log(path: str) -> dict[str, object]:
     """A run's MCAP file as dicts of numpy arrays: meta, input_raw, input_filtered, state,
     footsteps, log, sim."""
+
+class SessionRecord(TypedDict):
+    """One random-steering session (``run_session``); SI units, radians."""
+
+    seed: int
+    world: Literal["rapier", "kinematic"]
+    duration_s: float
+    simulated_s: float
+    ticks: int
+    fell: bool
+    fall_time_s: float | None
+    fall_reason: str | None
+    steps: int
+    recoveries: int
+    step_rejections: int
+    no_safe_steps: int
+    refused_commands: int
+    failures: int
+    pushes: int
+    head_held_fraction: float
+    head_follow_ratio: float
+    head_tracking_error_m: float
+    head_tracking_error_max_m: float
+    min_cop_margin_m: float | None
+    min_zmp_margin_m: float
+    max_tilt_rad: float
+    mean_step_length_m: float
+    mean_step_duration_s: float
+    distance_m: float
+    turned_rad: float
+
+def run_session(
+    seed: int,
+    duration: float,
+    *,
+    world: Literal["rapier", "kinematic"] = "rapier",
+    pushes: bool = True,
+    model: str | None = None,
+    config: str | None = None,
+    overrides: Overrides | None = None,
+) -> SessionRecord:
+    """One seeded session of the soak's random user (and shoves); releases the GIL."""
+
+def check_config(
+    model: str | None = None, config: str | None = None, overrides: Overrides | None = None
+) -> str:
+    """Checks a config with overrides (``ConfigError`` naming the key); the robot's name."""
+
+def random_steering(seed: int, duration: float) -> F64:
+    """The random user's intentions, (T, 6), one row per 5 ms tick."""
+
+class Push(TypedDict):
+    start: float  # s
+    duration: float  # s
+    force: F64  # (3,) N, world frame
+
+def random_pushes(seed: int, duration: float) -> list[Push]: ...
