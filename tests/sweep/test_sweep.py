@@ -19,7 +19,9 @@ DURATION = 10.0
 
 @pytest.fixture(scope="module")
 def local_ray():
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    # A small object store: records are tiny, and CI containers have little /dev/shm.
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False,
+             object_store_memory=100 * 1024 * 1024)
     yield
     ray.shutdown()
 

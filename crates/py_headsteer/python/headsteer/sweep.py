@@ -492,14 +492,25 @@ def run(design: Design, out: str | os.PathLike, *, workers: int | None = None,
 
 
 def load(path: str | os.PathLike) -> list[dict[str, Any]]:
-    """The records of a sweep's Parquet file, as dicts."""
+    """The records of a sweep's Parquet file, as dicts; of a sweep still running (or
+    stopped), what its parts folder holds too, each session once, in design order."""
     _, pq = _pyarrow()
-    return pq.read_table(path).to_pylist()
+    path = Path(path)
+    if not _parts_dir(path).is_dir():
+        return pq.read_table(path).to_pylist()
+    rows = {r["key"]: r for r in _read_records(path)}
+    return sorted(rows.values(), key=_order)
 
 
 def design_of(path: str | os.PathLike) -> dict[str, Any] | None:
     """The design a sweep file was written by (its Parquet metadata), or ``None``."""
     _, pq = _pyarrow()
+    path = Path(path)
+    if not path.exists():
+        parts = sorted(_parts_dir(path).glob("part-*.parquet"))
+        if not parts:
+            return None
+        path = parts[-1]
     meta = pq.read_schema(path).metadata or {}
     raw = meta.get(b"headsteer.sweep.design")
     return json.loads(raw) if raw else None

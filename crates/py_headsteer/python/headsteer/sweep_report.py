@@ -246,8 +246,6 @@ def report(results: str | os.PathLike, out: str | os.PathLike) -> str:
         par = _pareto_plot(robot, rc, front, paper, out)
         lines += [f"## {robot}", ""]
         best = min(rc, key=lambda c: (c["fall_rate"], -c["responsiveness"]))
-        ranked_f = sorted(rc, key=lambda c: c["fall_rate"])
-        ranked_r = sorted(rc, key=lambda c: -c["responsiveness"])
         falls = sum(c["falls"] for c in rc)
         lines += [f"{sum(c['sessions'] for c in rc)} sessions, {falls} falls "
                   f"({falls / sum(c['sessions'] for c in rc):.1%}).", ""]
@@ -257,8 +255,9 @@ def report(results: str | os.PathLike, out: str | os.PathLike) -> str:
                   f"follow ratio {best['responsiveness']:.3f}.", ""]
         if paper is not None:
             where = "at" if exact else "nearest to"
-            rf = ranked_f.index(paper) + 1
-            rr = ranked_r.index(paper) + 1
+            # Ranks with ties shared: 1 + the cells strictly better.
+            rf = 1 + sum(c["fall_rate"] < paper["fall_rate"] for c in rc)
+            rr = 1 + sum(c["responsiveness"] > paper["responsiveness"] for c in rc)
             on_front = "on" if paper in front else "off"
             lines += [f"**The paper's values** ({_setting({p: PAPER[p] for p in params if p in PAPER})}; "
                       f"the cell {where} them: {_setting(paper['params'])}): fall rate "
