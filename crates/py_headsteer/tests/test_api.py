@@ -62,6 +62,11 @@ def test_exceptions_and_exports():
         assert issubclass(exc, hs.HeadsteerError) and issubclass(exc, Exception)
         assert name in stubs
     assert hs.HeadsteerError.__bases__ == (Exception,)
-    assert set(hs.__all__) == set(CLASSES + ERRORS + ["WholeBodyIK", "__version__", "read_log", "scenario", "scenarios"])
+    functions = ["read_log", "scenario", "scenarios", "run_session", "check_config",
+                 "random_steering", "random_pushes"]
+    assert set(hs.__all__) == set(CLASSES + ERRORS + ["WholeBodyIK", "__version__"] + functions)
+    for f in functions:
+        assert getattr(hs, f).__doc__, f
+        assert f"def {f}(" in STUB.read_text(), f"{f} missing from the stubs"
     assert hs.__version__.count(".") == 2
     assert (Path(hs.__file__).parent / "py.typed").exists()
