@@ -276,4 +276,6 @@ def test_report_figures_and_summary(clean, tmp_path):
         assert c["sessions"] == 2
         assert c["fall_rate"] == sum(r["fell"] for r in mine) / 2
         assert math.isclose(c["responsiveness"],
-                            sum(r["head_follow_ratio"] for r in mine) / 2)
+                            1 - sum(r["head_held_fraction"] for r in mine) / 2)
+        assert math.isclose(c["cop_margin_mean_m"],
+                            sum(r["min_cop_margin_m"] for r in mine) / 2)

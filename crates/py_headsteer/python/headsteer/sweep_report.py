@@ -3,8 +3,12 @@ the head's responsiveness over its seeds; per pair of swept parameters, heat map
 (averaged over the other parameters); the Pareto front between them; a Markdown summary
 naming the best settings and where the paper's values stand.
 
-Responsiveness is ``head_follow_ratio``: the share of the commanded head translation the
-head made (1: it followed fully). Plots with matplotlib's Agg backend.
+Responsiveness is ``1 − head_held_fraction``: the share of the time the mouse is deflected in
+which the head target follows it (not held by the stepper for a stop, straightening, a step or
+a recovery, nor on its leash). The follow ratio (the share of the commanded translation made
+while it follows) and the stability margins are reported beside it; since falls are rare, a
+second front trades responsiveness against the mean of the sessions' smallest measured CoP
+margin. Plots with matplotlib's Agg backend.
 """
 
 from __future__ import annotations
@@ -58,8 +62,10 @@ def cells(rows: list[dict[str, Any]]) -> tuple[list[str], list[dict[str, Any]]]:
             "robot": robot, "cell_id": cid, "cell": rs[0]["cell"], "sessions": n,
             "params": {p: rs[0].get(f"param.{p}") for p in params},
             "falls": falls, "fall_rate": falls / n, "fall_rate_ci": (lo, hi),
-            "responsiveness": _nanmean([r["head_follow_ratio"] for r in rs]),
+            "responsiveness": 1.0 - _nanmean([r["head_held_fraction"] for r in rs]),
+            "follow": _nanmean([r["head_follow_ratio"] for r in rs]),
             "held": _nanmean([r["head_held_fraction"] for r in rs]),
+            "cop_margin_mean_m": _nanmean([r["min_cop_margin_m"] for r in rs]),
             "tracking_error_m": _nanmean([r["head_tracking_error_m"] for r in rs]),
             "steps_per_min": _nanmean([r["steps"] / r["simulated_s"] * 60 for r in rs]),
             "recoveries": sum(r["recoveries"] for r in rs),
@@ -75,18 +81,28 @@ def cells(rows: list[dict[str, Any]]) -> tuple[list[str], list[dict[str, Any]]]:
     return params, out
 
 
-def pareto(cs: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Cells no other cell beats on both counts (lower fall rate, higher responsiveness)."""
+def pareto(cs: list[dict[str, Any]], low: str = "fall_rate",
+           high: str = "responsiveness") -> list[dict[str, Any]]:
+    """Cells no other cell beats on both counts (lower `low`, higher `high`; by default
+    fall rate and responsiveness)."""
     front = []
     for c in cs:
         dominated = any(
-            (o["fall_rate"] <= c["fall_rate"] and o["responsiveness"] >= c["responsiveness"])
-            and (o["fall_rate"] < c["fall_rate"] or o["responsiveness"] > c["responsiveness"])
+            (o[low] <= c[low] and o[high] >= c[high]) and (o[low] < c[low] or o[high] > c[high])
             for o in cs
         )
         if not dominated:
             front.append(c)
-    return sorted(front, key=lambda c: (c["fall_rate"], -c["responsiveness"]))
+    return sorted(front, key=lambda c: (c[low], -c[high]))
+
+
+def _margin_front(cs: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The front of responsiveness against the mean smallest CoP margin (both higher)."""
+    flipped = [dict(c, neg_margin=-c["cop_margin_mean_m"]) for c in cs
+               if not math.isnan(c["cop_margin_mean_m"])]
+    front = pareto(flipped, "neg_margin")
+    keys = {c["cell_id"] for c in front}
+    return sorted((c for c in cs if c["cell_id"] in keys), key=lambda c: c["responsiveness"])
 
 
 def _paper_value(p: str) -> float | None:
@@ -139,10 +155,11 @@ def _heatmaps(robot: str, params: list[str], cs: list[dict[str, Any]], out: Path
             # A Latin hypercube has no grid: bin it.
             xs = list(np.linspace(min(xs), max(xs), 8))
             ys = list(np.linspace(min(ys), max(ys), 8))
-        fig, axes = plt.subplots(1, 2, figsize=(7.2, 3.0), constrained_layout=True)
+        fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.0), constrained_layout=True)
         for ax, (what, label, cmap, vmin, vmax) in zip(axes, [
             ("fall_rate", "fall rate", "Reds", 0.0, None),
-            ("responsiveness", "head follow ratio", "Blues", None, None),
+            ("responsiveness", "responsiveness", "Blues", None, None),
+            ("cop_margin_mean_m", "mean min CoP margin, m", "Greens", None, None),
         ]):
             grid = np.full((len(ys), len(xs)), np.nan)
             for j, y in enumerate(ys):
@@ -153,24 +170,31 @@ def _heatmaps(robot: str, params: list[str], cs: list[dict[str, Any]], out: Path
                         # Weighted by sessions: the mean over the other parameters' cells.
                         w = sum(c["sessions"] for c in sel)
                         grid[j, i] = sum(c[what] * c["sessions"] for c in sel) / w
+            finite = grid[np.isfinite(grid)]
+            if what == "fall_rate":
+                # All zero is an answer, not an empty scale.
+                vmax = max(0.1, float(finite.max()) if finite.size else 0.1)
             im = ax.imshow(grid, origin="lower", cmap=cmap, aspect="auto", vmin=vmin,
                            vmax=vmax)
+            lo, hi = im.get_clim()
             for j in range(len(ys)):
                 for i in range(len(xs)):
-                    if np.isfinite(grid[j, i]):
-                        ax.text(i, j, f"{grid[j, i]:.2f}", ha="center", va="center",
-                                fontsize=7)
+                    v = grid[j, i]
+                    if np.isfinite(v):
+                        dark = hi > lo and (v - lo) / (hi - lo) > 0.6
+                        ax.text(i, j, f"{v:.3f}", ha="center", va="center", fontsize=7,
+                                color="w" if dark else "k")
             ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs])
             ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
             ax.set_xlabel(a)
             ax.set_ylabel(b)
             pa, pb = _paper_value(a), _paper_value(b)
             if pa is not None and pb is not None:
+                # The paper's values: a frame around their place.
                 ax.plot(np.interp(pa, xs, range(len(xs))), np.interp(pb, ys, range(len(ys))),
-                        marker="*", color="k", markersize=9, linestyle="none",
-                        label="paper")
-                ax.legend(loc="upper right", fontsize=7, frameon=False)
-            ax.set_title(f"{robot}: {label}")
+                        marker="s", markersize=30, markerfacecolor="none",
+                        markeredgecolor="k", markeredgewidth=1.2, linestyle="none")
+            ax.set_title(f"{robot}: {label} (frame: paper)", fontsize=9)
             fig.colorbar(im, ax=ax, shrink=0.85)
         name = f"{robot}_heat_{a}_{b}.png".replace("/", "_")
         fig.savefig(out / name)
@@ -187,22 +211,27 @@ def _near(v: float, x: float, axis: list[float]) -> bool:
     return abs(v - x) <= step + 1e-12
 
 
-def _pareto_plot(robot: str, cs: list[dict[str, Any]], front: list[dict[str, Any]],
-                 paper: dict[str, Any] | None, out: Path) -> str:
+def _pareto_plot(robot: str, cs: list[dict[str, Any]], paper: dict[str, Any] | None,
+                 out: Path) -> str:
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(4.2, 3.2), constrained_layout=True)
-    ax.scatter([c["responsiveness"] for c in cs], [c["fall_rate"] for c in cs], s=12,
-               color="0.6", label="cells")
-    ax.plot([c["responsiveness"] for c in front], [c["fall_rate"] for c in front], "o-",
-            color="C3", markersize=4, linewidth=1, label="Pareto front")
-    if paper is not None:
-        ax.plot(paper["responsiveness"], paper["fall_rate"], "*", color="k", markersize=10,
-                label="paper's values")
-    ax.set_xlabel("head follow ratio (higher: more responsive)")
-    ax.set_ylabel("fall rate")
-    ax.set_title(f"{robot}: falls vs responsiveness")
-    ax.legend(fontsize=7, frameon=False)
+    fig, axes = plt.subplots(1, 2, figsize=(8.4, 3.2), constrained_layout=True)
+    for ax, (y, ylabel, low) in zip(axes, [
+        ("fall_rate", "fall rate", True),
+        ("cop_margin_mean_m", "mean min CoP margin, m", False),
+    ]):
+        front = pareto(cs, "fall_rate") if low else _margin_front(cs)
+        ax.scatter([c["responsiveness"] for c in cs], [c[y] for c in cs], s=12, color="0.6",
+                   label="cells")
+        ax.plot([c["responsiveness"] for c in front], [c[y] for c in front], "o-",
+                color="C3", markersize=4, linewidth=1, label="Pareto front")
+        if paper is not None:
+            ax.plot(paper["responsiveness"], paper[y], "*", color="k", markersize=10,
+                    label="paper's values")
+        ax.set_xlabel("responsiveness (share of the time the head follows)")
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"{robot}: {ylabel} vs responsiveness")
+        ax.legend(fontsize=7, frameon=False)
     name = f"{robot}_pareto.png".replace("/", "_")
     fig.savefig(out / name)
     plt.close(fig)
@@ -230,20 +259,27 @@ def report(results: str | os.PathLike, out: str | os.PathLike) -> str:
         f"{sims / 60:.0f} simulated minutes, {wall / 60:.1f} worker-minutes "
         f"({sims / wall if wall else math.nan:.1f}× real time a worker).",
         "",
-        "Fall rate: sessions that fell / sessions (95 % Wilson interval). Responsiveness: the "
-        "head follow ratio, the share of the commanded head translation the head made; "
-        "held: the share of the ticks with the mouse deflected in which the head target was "
-        "held (by the stepper or its leash).",
+        "Fall rate: sessions that fell / sessions (95 % Wilson interval). Responsiveness: "
+        "the share of the ticks with the mouse deflected in which the head target follows it "
+        "(1 − held: not held by the stepper for a stop, straightening, step or recovery, nor "
+        "on its leash). Follow: the share of the commanded head translation made while it "
+        "follows. Mean min CoP margin: the mean over the cell's sessions of each session's "
+        "smallest measured CoP margin inside the support polygon; min CoP margin: the "
+        "smallest of all.",
         "",
     ]
     if design.get("seeds"):
         lines += [f"Seeds per cell: {len(design['seeds'])}.", ""]
+    header = ["| " + " | ".join(params) + " | sessions | fall rate | 95 % CI | responsive "
+              "| follow | steps/min | mean min CoP margin m | min CoP margin m "
+              "| min ZMP margin m | max tilt ° |", "|" + "---|" * (len(params) + 10)]
     for robot in sorted({c["robot"] for c in cs}):
         rc = [c for c in cs if c["robot"] == robot]
         front = pareto(rc)
         paper, exact = _paper_cell(params, rc)
         heat = _heatmaps(robot, params, rc, out)
-        par = _pareto_plot(robot, rc, front, paper, out)
+        par = _pareto_plot(robot, rc, paper, out)
+        margin_front = _margin_front(rc)
         lines += [f"## {robot}", ""]
         best = min(rc, key=lambda c: (c["fall_rate"], -c["responsiveness"]))
         falls = sum(c["falls"] for c in rc)
@@ -252,24 +288,29 @@ def report(results: str | os.PathLike, out: str | os.PathLike) -> str:
         lines += [f"**Best setting** (fewest falls, then most responsive): "
                   f"{_setting(best['params'])}: fall rate {best['fall_rate']:.2f} "
                   f"[{best['fall_rate_ci'][0]:.2f}, {best['fall_rate_ci'][1]:.2f}], "
-                  f"follow ratio {best['responsiveness']:.3f}.", ""]
+                  f"responsiveness {best['responsiveness']:.3f}, mean min CoP margin "
+                  f"{_fmt(best['cop_margin_mean_m'])} m.", ""]
         if paper is not None:
             where = "at" if exact else "nearest to"
             # Ranks with ties shared: 1 + the cells strictly better.
             rf = 1 + sum(c["fall_rate"] < paper["fall_rate"] for c in rc)
             rr = 1 + sum(c["responsiveness"] > paper["responsiveness"] for c in rc)
+            rm = 1 + sum(c["cop_margin_mean_m"] > paper["cop_margin_mean_m"] for c in rc)
             on_front = "on" if paper in front else "off"
             lines += [f"**The paper's values** ({_setting({p: PAPER[p] for p in params if p in PAPER})}; "
                       f"the cell {where} them: {_setting(paper['params'])}): fall rate "
                       f"{paper['fall_rate']:.2f} [{paper['fall_rate_ci'][0]:.2f}, "
-                      f"{paper['fall_rate_ci'][1]:.2f}] (rank {rf} of {len(rc)}), follow ratio "
-                      f"{paper['responsiveness']:.3f} (rank {rr} of {len(rc)}), {on_front} the "
-                      "Pareto front.", ""]
-        lines += ["**Pareto front** (fall rate vs responsiveness):", "",
-                  "| " + " | ".join(params) + " | sessions | fall rate | 95 % CI | follow | held "
-                  "| steps/min | min CoP margin m | min ZMP margin m | max tilt ° |",
-                  "|" + "---|" * (len(params) + 9)]
+                      f"{paper['fall_rate_ci'][1]:.2f}] (rank {rf} of {len(rc)}), responsiveness "
+                      f"{paper['responsiveness']:.3f} (rank {rr} of {len(rc)}), mean min CoP "
+                      f"margin {_fmt(paper['cop_margin_mean_m'])} m (rank {rm} of {len(rc)}); "
+                      f"{on_front} the falls/responsiveness front, "
+                      f"{'on' if paper in margin_front else 'off'} the margin/responsiveness "
+                      "front.", ""]
+        lines += ["**Pareto front** (fall rate vs responsiveness):", ""] + header
         for c in front:
+            lines.append(_row(params, c))
+        lines += ["", "**Pareto front** (mean min CoP margin vs responsiveness):", ""] + header
+        for c in margin_front:
             lines.append(_row(params, c))
         lines += ["", "**Marginal means** (each parameter value, over all other cells):", ""]
         for p in params:
@@ -280,13 +321,12 @@ def report(results: str | os.PathLike, out: str | os.PathLike) -> str:
                 n = sum(c["sessions"] for c in sel)
                 fr = sum(c["falls"] for c in sel) / n
                 resp = sum(c["responsiveness"] * c["sessions"] for c in sel) / n
-                cols.append(f"{v:g}: falls {fr:.2f}, follow {resp:.3f}")
+                marg = sum(c["cop_margin_mean_m"] * c["sessions"] for c in sel) / n
+                cols.append(f"{v:g}: falls {fr:.3f}, responsive {resp:.3f}, "
+                            f"CoP margin {marg:.4f} m")
             if len(vals) <= 12:
                 lines.append(f"- `{p}`: " + "; ".join(cols))
-        lines += ["", "**All cells:**", "",
-                  "| " + " | ".join(params) + " | sessions | fall rate | 95 % CI | follow | held "
-                  "| steps/min | min CoP margin m | min ZMP margin m | max tilt ° |",
-                  "|" + "---|" * (len(params) + 9)]
+        lines += ["", "**All cells:**", ""] + header
         for c in sorted(rc, key=lambda c: (c["fall_rate"], -c["responsiveness"])):
             lines.append(_row(params, c))
         lines += ["", f"![Pareto front]({par})", ""]
@@ -304,6 +344,6 @@ def _row(params: list[str], c: dict[str, Any]) -> str:
     lo, hi = c["fall_rate_ci"]
     return ("| " + " | ".join(f"{c['params'][p]:g}" for p in params)
             + f" | {c['sessions']} | {c['fall_rate']:.2f} | [{lo:.2f}, {hi:.2f}] | "
-            f"{_fmt(c['responsiveness'])} | {_fmt(c['held'], 2)} | {_fmt(c['steps_per_min'], 1)} "
-            f"| {_fmt(c['min_cop_margin_m'])} | {_fmt(c['min_zmp_margin_m'])} | "
-            f"{_fmt(c['max_tilt_deg'], 1)} |")
+            f"{_fmt(c['responsiveness'])} | {_fmt(c['follow'])} | {_fmt(c['steps_per_min'], 1)} "
+            f"| {_fmt(c['cop_margin_mean_m'], 4)} | {_fmt(c['min_cop_margin_m'])} | "
+            f"{_fmt(c['min_zmp_margin_m'])} | {_fmt(c['max_tilt_deg'], 1)} |")
