@@ -10,7 +10,7 @@ use simulation::soak::run_session;
 fn a_rapier_record_agrees_with_the_soaks_report() {
     let config = Config::builtin().unwrap();
     let settings = SimulationSettings::for_config(&config).unwrap();
-    let (seed, duration) = (5, 8.0);
+    let (seed, duration) = (3, 10.0);
     let soak = run_session(config.clone(), settings.clone(), seed, duration, true).unwrap();
     let r =
         run_session_record(config, settings, seed, duration, SessionWorld::Rapier, true).unwrap();
@@ -28,7 +28,7 @@ fn a_rapier_record_agrees_with_the_soaks_report() {
     // through another conversion): equal to well below a micrometre.
     assert!((r.distance_m - soak.distance_m).abs() < 1e-6, "{} {}", r.distance_m, soak.distance_m);
     assert!((0.0..=1.0).contains(&r.head_held_fraction), "{r:?}");
-    assert!(r.head_follow_ratio <= 1.0 && r.head_tracking_error_m >= 0.0, "{r:?}");
+    assert!(r.steps > 0 && r.head_follow_ratio <= 1.0 && r.head_tracking_error_m >= 0.0, "{r:?}");
 }
 
 #[test]
