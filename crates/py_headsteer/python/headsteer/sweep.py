@@ -462,19 +462,22 @@ def run(design: Design, out: str | os.PathLike, *, workers: int | None = None,
                 _write(parts / f"part-{n_parts:05d}.parquet", batch, params, meta)
                 batch = []
 
-        while queue or pending:
-            while queue and len(pending) < limit:
-                t = dict(queue.pop(0), fault_dir=fault_dir)
-                pending.append(remote.remote(t))
-            ready, pending = ray.wait(pending, num_returns=1)
-            for ref in ready:
-                rec = ray.get(ref)
-                batch.append(rec)
-                done_rows[rec["key"]] = rec
-                bar.update(rec["fell"])
-            if len(batch) >= flush_every:
-                flush()
-        flush()
+        try:
+            while queue or pending:
+                while queue and len(pending) < limit:
+                    t = dict(queue.pop(0), fault_dir=fault_dir)
+                    pending.append(remote.remote(t))
+                ready, pending = ray.wait(pending, num_returns=1)
+                for ref in ready:
+                    rec = ray.get(ref)
+                    batch.append(rec)
+                    done_rows[rec["key"]] = rec
+                    bar.update(rec["fell"])
+                if len(batch) >= flush_every:
+                    flush()
+        finally:
+            # Interrupted (Ctrl-C) or a session failed for good: keep what finished.
+            flush()
     bar.show(final=True)
     # Finalize: one file, every record once, in design order.
     rows = sorted(done_rows.values(), key=_order)
