@@ -17,7 +17,7 @@ use zmp_preview::Foot;
 
 use crate::plant::SimulationError;
 use crate::simulation::{Simulation, SimulationSettings};
-use crate::soak::{RandomUser, random_pushes};
+use crate::soak::{RandomUser, robot_pushes};
 
 /// Which world a session runs in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -353,7 +353,8 @@ pub fn run_session_record(
         SessionWorld::Rapier => {
             let mut sim = Simulation::new(config.clone(), settings, &Scene::empty())?;
             let user = RandomUser::new(seed, duration, sim.state());
-            let shoves = if pushes { random_pushes(seed, duration) } else { Vec::new() };
+            let shoves =
+                if pushes { robot_pushes(seed, duration, &config.robot) } else { Vec::new() };
             let mut meter = Meter::new(&sim.runner().view(), &config)?;
             let mut fall = None;
             for k in 1..=ticks {

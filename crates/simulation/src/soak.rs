@@ -43,12 +43,28 @@ pub struct SessionReport {
     pub min_cop_margin_time_s: f64,
     /// Largest tilt of the measured base from the vertical, rad.
     pub max_tilt_rad: f64,
-    /// Ticks with no foot on the ground (a hop: the CoP margin is `-inf` then).
+    /// Ticks with no foot on the ground (a hop: no support polygon, so no CoP margin).
     pub airborne_ticks: usize,
     /// Distance of the base from its start at the end, m.
     pub distance_m: f64,
     /// Ticks whose IK or stepper failed.
     pub failures: u64,
+}
+
+/// The shoves of a session on `robot`: [`random_pushes`] (sized for the 58 kg hrp2c) scaled by
+/// the robot's mass over hrp2c's, so that a shove changes every robot's velocity alike
+/// (hrp2c's are unchanged exactly).
+pub fn robot_pushes(seed: u64, duration: f64, robot: &wbik::Robot) -> Vec<controller::random::Push> {
+    static HRP2C_MASS: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    let reference = *HRP2C_MASS.get_or_init(|| {
+        wbik::builtin::hrp2c().map_or(robot.model.total_mass(), |r| r.model.total_mass())
+    });
+    let k = robot.model.total_mass() / reference;
+    let mut pushes = random_pushes(seed, duration);
+    for p in &mut pushes {
+        p.force *= k;
+    }
+    pushes
 }
 
 /// Runs one session of `duration` s with the seed `seed`.
@@ -60,9 +76,9 @@ pub fn run_session(
     with_pushes: bool,
 ) -> Result<SessionReport, SimulationError> {
     let dt = config.controller.dt;
+    let pushes = if with_pushes { robot_pushes(seed, duration, &config.robot) } else { Vec::new() };
     let mut sim = Simulation::new(config, settings, &Scene::empty())?;
     let user = RandomUser::new(seed, duration, sim.state());
-    let pushes = if with_pushes { random_pushes(seed, duration) } else { Vec::new() };
     let ticks = (duration / dt).round() as usize;
     let start = sim.measurement().base_pose.translation.vector.xy();
     let mut report = SessionReport {
@@ -92,7 +108,8 @@ pub fn run_session(
         let command = user.command(k as f64 * dt, sim.state());
         let o = sim.tick(&command)?;
         report.airborne_ticks += usize::from(!o.contact[0] && !o.contact[1]);
-        if o.cop_margin < report.min_cop_margin_m {
+        // A tick with no foot down has no polygon: counted above, not a margin.
+        if o.cop_margin.is_finite() && o.cop_margin < report.min_cop_margin_m {
             report.min_cop_margin_m = o.cop_margin;
             report.min_cop_margin_time_s = o.time;
         }
