@@ -250,17 +250,38 @@ fn parse_errors_name_the_file_and_the_line_and_column() {
 }
 
 #[test]
-fn model_without_config_exits_1_and_usage_errors_exit_2() {
+fn model_without_config_uses_the_guess_and_usage_errors_exit_2() {
     let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/models/hrp2c/hrp2c.urdf");
-    for cmd in
-        [&["run", "--scenario", "turn-on-spot"][..], &["model"], &["live", "--duration", "0.1"]]
-    {
-        let mut args = cmd.to_vec();
-        args.extend(["--model", urdf]);
-        let (code, err) = failure(&args);
-        assert_eq!(code, Some(1), "{args:?}");
-        assert!(err.contains("--model") && err.contains("needs --config"), "{err}");
+    let out = headsteer(&["model", "--model", urdf]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("using the config guessed from") && err.contains("robot init"), "{err}");
+    // `robot init` prints the same guess as a config file that loads.
+    let out = headsteer(&["robot", "init", urdf]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let toml = String::from_utf8(out.stdout).unwrap();
+    assert!(toml.contains("[frames]") && toml.contains("left_sole = { link = \"LLEG_LINK5\""));
+    // A URDF with no biped in it: one line, exit 1, for every command that loads a robot.
+    let dir = std::env::temp_dir().join(format!("headsteer-arm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let arm = dir.join("arm.urdf");
+    std::fs::write(
+        &arm,
+        r#"<robot name="arm"><link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link></robot>"#,
+    )
+    .unwrap();
+    let arm = arm.to_str().unwrap();
+    for cmd in [
+        &["run", "--scenario", "turn-on-spot", "--model", arm][..],
+        &["model", "--model", arm],
+        &["robot", "init", arm],
+        &["live", "--duration", "0.1", "--model", arm],
+    ] {
+        let (code, err) = failure(cmd);
+        assert_eq!(code, Some(1), "{cmd:?}");
+        assert!(err.contains("arm.urdf") && err.contains("no humanoid found"), "{err}");
     }
+    let _ = std::fs::remove_dir_all(&dir);
     // A command line clap cannot parse (unknown flag, missing value): its usage, exit 2.
     for args in [&["run", "--no-such-flag"][..], &["run"], &["plot"]] {
         let out = headsteer(args);

@@ -8,8 +8,9 @@
 //!   nears a full turn, until the head faces where it started; then wait for the last steps.
 //! - `find-hidden-object`: push forward until the waist has walked the goal plus 15%, wait,
 //!   yaw back by 180° (as for the turn), then look right and left until the object is seen.
-//! - `look-under-table`: push the head down until the CoM has dropped the goal plus 25%, then
-//!   pitch the head down until the object is seen (a measured world) or for 0.75 s; hold.
+//! - `look-under-table`: push the head down until the CoM has dropped the goal plus 25% or the
+//!   robot starts a step (at most 12 s), then pitch the head down until the object is seen (a measured world) or for
+//!   0.75 s; hold.
 //!
 //! Goals are the pass marks' ([`crate::marks`]), lengths scaled by the robot's CoM height.
 
@@ -199,7 +200,10 @@ impl Operator {
             }
             (_, Stage::Lower) => {
                 let dropped = self.com0 - com_z;
-                if dropped >= 0.12 * scale * 1.25 || in_stage >= 6.0 {
+                // Down until deep enough, or until the robot starts a step (the head has left
+                // the safe circle: a person lets go then), at most 12 s.
+                if dropped >= 0.12 * scale * 1.25 || s.phase != Phase::Steering || in_stage >= 12.0
+                {
                     self.next(Stage::Pitch, t);
                 } else {
                     axes[2] = -PUSH;

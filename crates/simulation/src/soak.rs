@@ -54,7 +54,11 @@ pub struct SessionReport {
 /// The shoves of a session on `robot`: [`random_pushes`] (sized for the 58 kg hrp2c) scaled by
 /// the robot's mass over hrp2c's, so that a shove changes every robot's velocity alike
 /// (hrp2c's are unchanged exactly).
-pub fn robot_pushes(seed: u64, duration: f64, robot: &wbik::Robot) -> Vec<controller::random::Push> {
+pub fn robot_pushes(
+    seed: u64,
+    duration: f64,
+    robot: &wbik::Robot,
+) -> Vec<controller::random::Push> {
     static HRP2C_MASS: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
     let reference = *HRP2C_MASS.get_or_init(|| {
         wbik::builtin::hrp2c().map_or(robot.model.total_mass(), |r| r.model.total_mass())
