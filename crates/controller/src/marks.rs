@@ -17,8 +17,8 @@ pub const COP_MARGIN_M: f64 = 0.01;
 /// One mark: what was measured, the goal in words, and whether it was met.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PassMark {
-    /// Short name: `no_fall`, `cop_margin_m`, `feet_on_ground`, `turned_deg`, `steps`,
-    /// `walked_m`, `object_seen`, `com_drop_m`.
+    /// Short name: `no_fall`, `cop_margin_m`, `feet_on_ground`, `landing_error_m`,
+    /// `support_slip_m`, `turned_deg`, `steps`, `walked_m`, `object_seen`, `com_drop_m`.
     pub name: &'static str,
     /// The run's value (booleans as 0 or 1).
     pub value: f64,
@@ -40,8 +40,15 @@ pub(crate) struct Judged<'a> {
     pub com_drop_m: f64,
     pub min_cop_margin_m: Option<f64>,
     pub no_contact_ticks: u64,
+    pub max_landing_error_m: Option<f64>,
+    pub max_support_slip_m: f64,
     pub object_visible: Option<bool>,
 }
+
+/// The largest miss of a landing sole from its planned step, m (measured worlds).
+pub const LANDING_ERROR_M: f64 = 0.02;
+/// The largest slip of a supporting sole between two ticks, m (measured worlds).
+pub const SUPPORT_SLIP_M: f64 = 0.005;
 
 /// The marks of a run of scenario `j.scenario` (the generic ones only for a scenario that is
 /// not one of the paper's).
@@ -58,6 +65,11 @@ pub(crate) fn pass_marks(j: &Judged<'_>) -> Vec<PassMark> {
         mark("cop_margin_m", cop, format!(">= {COP_MARGIN_M}"), cop >= COP_MARGIN_M);
         let n = j.no_contact_ticks as f64;
         mark("feet_on_ground", n, "0 ticks without a foot down".into(), j.no_contact_ticks == 0);
+        // The plan was walked: steps landed where planned, supporting feet did not slide.
+        let miss = j.max_landing_error_m.unwrap_or(0.0);
+        mark("landing_error_m", miss, format!("<= {LANDING_ERROR_M}"), miss <= LANDING_ERROR_M);
+        let slip = j.max_support_slip_m;
+        mark("support_slip_m", slip, format!("<= {SUPPORT_SLIP_M}"), slip <= SUPPORT_SLIP_M);
     }
     let seen = |mark: &mut dyn FnMut(&'static str, f64, String, bool)| {
         if j.measured {
@@ -104,6 +116,8 @@ mod tests {
             com_drop_m: 0.13,
             min_cop_margin_m: Some(0.02),
             no_contact_ticks: 0,
+            max_landing_error_m: Some(0.01),
+            max_support_slip_m: 0.001,
             object_visible: Some(true),
         }
     }
@@ -124,19 +138,30 @@ mod tests {
     #[test]
     fn each_scenario_has_its_marks_and_a_fall_fails_them_all() {
         let m = pass_marks(&judged("turn-on-spot"));
-        assert_eq!(names(&m), ["no_fall", "cop_margin_m", "feet_on_ground", "turned_deg", "steps"]);
+        assert_eq!(
+            names(&m),
+            [
+                "no_fall",
+                "cop_margin_m",
+                "feet_on_ground",
+                "landing_error_m",
+                "support_slip_m",
+                "turned_deg",
+                "steps"
+            ]
+        );
         assert!(m.iter().all(|k| k.passed));
         let m = pass_marks(&judged("find-hidden-object"));
-        assert_eq!(names(&m)[3..], ["walked_m", "turned_deg", "object_seen"]);
+        assert_eq!(names(&m)[5..], ["walked_m", "turned_deg", "object_seen"]);
         let m = pass_marks(&Judged { fell: true, ..judged("look-under-table") });
-        assert_eq!(names(&m)[3..], ["com_drop_m", "object_seen"]);
+        assert_eq!(names(&m)[5..], ["com_drop_m", "object_seen"]);
         assert!(m.iter().all(|k| !k.passed), "a fall meets no mark: {m:?}");
         // The kinematic world measures no CoP and sees nothing.
         let m = pass_marks(&Judged { measured: false, ..judged("look-under-table") });
         assert_eq!(names(&m), ["no_fall", "com_drop_m"]);
         assert_eq!(
             names(&pass_marks(&judged("my-script"))),
-            ["no_fall", "cop_margin_m", "feet_on_ground"]
+            ["no_fall", "cop_margin_m", "feet_on_ground", "landing_error_m", "support_slip_m"]
         );
     }
 
@@ -159,6 +184,11 @@ mod tests {
         assert!(fails(Judged { min_cop_margin_m: Some(0.0099), ..judged("x") }, "cop_margin_m"));
         assert!(fails(Judged { min_cop_margin_m: None, ..judged("x") }, "cop_margin_m"));
         assert!(fails(Judged { no_contact_ticks: 1, ..judged("x") }, "feet_on_ground"));
+        assert!(fails(
+            Judged { max_landing_error_m: Some(0.021), ..judged("x") },
+            "landing_error_m"
+        ));
+        assert!(fails(Judged { max_support_slip_m: 0.0051, ..judged("x") }, "support_slip_m"));
         // Lengths scale with the robot: a robot half as tall needs half the crouch.
         let small = Judged {
             com_height_start_m: HRP2C_COM_HEIGHT_M / 2.0,

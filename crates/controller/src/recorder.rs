@@ -67,6 +67,10 @@ pub struct Summary {
     pub min_cop_margin_time_s: Option<f64>,
     /// Measured ticks at which no foot was on the ground (no support polygon, no CoP margin).
     pub no_contact_ticks: u64,
+    /// Largest horizontal miss of a landed sole (measured, at touch-down, from the support
+    /// sole) against its planned footstep (from the controller's support sole), m; `None` in
+    /// the kinematic world or without a step.
+    pub max_landing_error_m: Option<f64>,
     /// Whether the scenario's object became visible to the head camera at some tick (Rapier
     /// world, in a scene with an object); `None` otherwise.
     pub object_visible: Option<bool>,
@@ -147,6 +151,7 @@ impl Recorder {
                 min_cop_margin_m: None,
                 min_cop_margin_time_s: None,
                 no_contact_ticks: 0,
+                max_landing_error_m: None,
                 object_visible: None,
                 object_visible_at_start: None,
                 object_first_seen_s: None,
@@ -188,6 +193,8 @@ impl Recorder {
             com_drop_m: m.com_height_drop_m,
             min_cop_margin_m: m.min_cop_margin_m,
             no_contact_ticks: m.no_contact_ticks,
+            max_landing_error_m: m.max_landing_error_m,
+            max_support_slip_m: m.max_support_slip_m,
             object_visible: m.object_visible,
         });
         self.summary.passed = marks.iter().all(|k| k.passed);
@@ -275,6 +282,20 @@ impl Observer for Recorder {
         match tick.observation {
             None => self.visit(s, &s.base, &s.com, &s.feet),
             Some(o) => {
+                // A touch-down: where the sole landed from the support sole, measured, against
+                // the planned step from the controller's support sole (relative, so that the
+                // measured robot's slow drift from the controller's frame is no miss).
+                if s.steps > self.last.steps
+                    && let Some(step) =
+                        tick.executed.checked_sub(1).and_then(|i| tick.planned.get(i))
+                {
+                    let support = step.foot.other();
+                    let landed = o.soles[step.foot].position - o.soles[support].position;
+                    let planned = step.position - s.feet.get(support).position;
+                    let miss = (landed - planned).xy().norm();
+                    let worst = self.summary.max_landing_error_m.get_or_insert(0.0);
+                    *worst = worst.max(miss);
+                }
                 let feet = Feet { left: o.soles[0], right: o.soles[1] };
                 self.visit(s, &o.base, &o.com, &feet);
                 self.visit_measured(o);
