@@ -13,7 +13,6 @@ pub mod mouse;
 pub mod offload;
 pub mod plot;
 pub mod replay;
-pub mod robot_init;
 mod run;
 pub mod web;
 pub mod words;
@@ -39,6 +38,7 @@ pub use runlog as log;
 /// The Rapier loop, its scenes and the soak (the `simulation` crate).
 pub use simulation as sim;
 
+pub use controller::robot_init;
 pub use jerk_filter;
 pub use sim_rapier;
 pub use stepper;

@@ -61,6 +61,9 @@ fn the_controller_depends_only_on_the_math_crates_and_plain_ones() {
         "jerk_filter",
         "zmp_preview",
         "wbik",
+        // The URDF reader under wbik: `robot_init` reads collision shapes and meshes.
+        "urdf_load",
+        "urdf-rs",
         "stepper",
         "nalgebra",
         "serde",

@@ -25,6 +25,7 @@ pub mod operator;
 mod plant;
 pub mod random;
 mod recorder;
+pub mod robot_init;
 mod runner;
 mod scenario;
 mod stabilizer;

@@ -32,13 +32,26 @@ pub fn load_config(model: Option<&str>, config: Option<&str>) -> PyResult<Config
         (None, None) => Config::builtin(),
         (None, Some(c)) => Config::load(c),
         (Some(m), Some(c)) => Config::load_with_urdf(m, c),
-        (Some(_), None) => {
-            return Err(errors::config_message(
-                "a URDF needs its robot config (config=...) naming frames and half-sitting",
-            ));
-        }
+        (Some(m), None) => return guessed_config(m),
     };
     r.map_err(errors::controller)
+}
+
+/// The config `headsteer robot init` guesses for the URDF at `model` (its meshes looked up
+/// from its folder and `ROS_PACKAGE_PATH`).
+fn guessed_config(model: &str) -> PyResult<Config> {
+    let path = std::path::Path::new(model);
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        errors::model(wbik::ModelError::Io { path: path.to_path_buf(), reason: e.to_string() })
+    })?;
+    let name = path.file_name().map_or("robot.urdf".into(), |n| n.to_string_lossy().to_string());
+    let search = urdf_load::MeshSearch::new(path.parent(), &[]).with_ros_package_path();
+    let guess = controller::robot_init::guess(&text, &name, Some(&search))
+        .map_err(|e| errors::config_message(&format!("{model}: {e}")))?;
+    let config = wbik::RobotConfig::from_toml_str(&guess.toml, path.parent())
+        .and_then(|c| wbik::Robot::from_parts(&text, c))
+        .map_err(|e| errors::config_message(&format!("{model}: the guessed config: {e}")))?;
+    Config::from_robot(config).map_err(errors::controller)
 }
 
 /// As [`load_config`], with `overrides` (a dict of config sections) merged in and checked

@@ -61,8 +61,22 @@ def test_bad_commands_are_refused_and_the_robot_stands():
 
 
 def test_config_errors(tmp_path):
-    with pytest.raises(hs.ConfigError):
-        hs.Controller(model="robot.urdf")  # a URDF needs its config
+    with pytest.raises(hs.ModelError):
+        hs.Controller(model="no-such-robot.urdf")
+    # A URDF alone: the config `headsteer robot init` guesses (on hrp2c: its own feet).
+    from conftest import HRP2C_URDF
+
+    guessed = hs.Controller(model=str(HRP2C_URDF)).state()
+    builtin = hs.Controller().state()
+    assert guessed["q"].shape == builtin["q"].shape
+    assert np.allclose(guessed["com"], builtin["com"], atol=5e-3)
+    arm = tmp_path / "arm.urdf"
+    arm.write_text(
+        '<robot name="arm"><link name="a"><inertial><mass value="1"/>'
+        '<inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link></robot>'
+    )
+    with pytest.raises(hs.ConfigError, match="no humanoid found"):
+        hs.Controller(model=str(arm))
     bad = tmp_path / "robot.toml"
     bad.write_text('name = "x"\n')
     with pytest.raises(hs.ConfigError):

@@ -211,8 +211,8 @@ def test_bad_input_raises_and_leaves_the_simulation_usable():
 def test_config_and_scene_errors(tmp_path):
     with pytest.raises(hs.ConfigError, match="unknown scene"):
         hs.Simulation(scene="no-such-room")
-    with pytest.raises(hs.ConfigError):
-        hs.Simulation(model="robot.urdf")  # a URDF needs its config
+    with pytest.raises(hs.ModelError):
+        hs.Simulation(model="no-such-robot.urdf")
     bad = tmp_path / "robot.toml"
     bad.write_text('name = "x"\n')
     with pytest.raises(hs.ConfigError):

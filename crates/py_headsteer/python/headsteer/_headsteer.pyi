@@ -278,7 +278,8 @@ class Controller:
         config: str | None = None,
         overrides: Overrides | None = None,
     ) -> None:
-        """``overrides``: config sections merged in and checked as the TOML is."""
+        """``model`` without ``config``: the config ``headsteer robot init`` guesses.
+        ``overrides``: config sections merged in and checked as the TOML is."""
     @property
     def joint_names(self) -> list[str]: ...
     @property

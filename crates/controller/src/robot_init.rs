@@ -15,7 +15,7 @@
 //!   leg length (hrp2c: 5.6 cm of 0.705 m), the soles shifted under the CoM, solved by Newton
 //!   steps on the legs' Jacobians;
 //! - **stepping**: the paper's HRP-2 values scaled by leg length (lengths along the walk) and
-//!   hip width (lateral ones); the step yaw by the hip yaw range ([`controller::fit`]).
+//!   hip width (lateral ones); the step yaw by the hip yaw range ([`crate::fit`]).
 //!
 //! Collision meshes are read (their vertices are the geometry); a body whose meshes cannot be
 //! found is placed from its link frames and inertia, and the guess says so.
@@ -26,7 +26,7 @@ use nalgebra::{DMatrix, DVector, Isometry3, Point3, UnitQuaternion, Vector3};
 use wbik::{Data, FrameId, Model, Pose};
 
 /// hrp2c's leg length (hip to sole, straight), hip width and sole size: the scale of the
-/// paper's parameters ([`controller::fit::LegGeometry`] of the built-in robot).
+/// paper's parameters ([`crate::fit::LegGeometry`] of the built-in robot).
 const HRP2C_LEG: f64 = 0.705;
 const HRP2C_HIP_WIDTH: f64 = 0.19;
 /// Waist drop of half-sitting, a fraction of the leg length.
