@@ -279,3 +279,16 @@ def test_report_figures_and_summary(clean, tmp_path):
                             1 - sum(r["head_held_fraction"] for r in mine) / 2)
         assert math.isclose(c["cop_margin_mean_m"],
                             sum(r["min_cop_margin_m"] for r in mine) / 2)
+
+
+def test_a_urdf_robot_sweeps_with_its_guessed_config():
+    urdf = Path(__file__).resolve().parents[2] / "models" / "hrp2c" / "hrp2c.urdf"
+    assert sweep.robot_files(str(urdf)) == (str(urdf), None)
+    toml = urdf.with_suffix(".toml")
+    assert sweep.robot_files(str(toml)) == (None, str(toml))
+    design = sweep.Design.grid({"safe_radius": [0.05]}, seeds=1, duration=DURATION)
+    design.robots = [str(urdf)]
+    sweep.validate(design)  # the guessed config loads, the override is checked on it
+    design.robots = [str(urdf.with_name("missing.urdf"))]
+    with pytest.raises(ValueError, match="neither"):
+        sweep.validate(design)

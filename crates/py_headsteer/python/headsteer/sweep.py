@@ -231,12 +231,16 @@ def cell_id(robot: str, world: str, duration: float, pushes: bool,
 
 
 def robot_files(robot: str) -> tuple[str | None, str | None]:
-    """``(model, config)`` of a robot name: the built-in ``hrp2c``, or a robot TOML path
-    (its ``urdf`` entry names the URDF)."""
+    """``(model, config)`` of a robot name: the built-in ``hrp2c``, a robot TOML path (its
+    ``urdf`` entry names the URDF), or a URDF path (the config ``headsteer robot init``
+    guesses)."""
     if robot == BUILTIN_ROBOT:
         return None, None
     if not Path(robot).is_file():
-        raise ValueError(f"robot {robot!r} is neither {BUILTIN_ROBOT!r} nor a config file")
+        raise ValueError(
+            f"robot {robot!r} is neither {BUILTIN_ROBOT!r} nor a config or URDF file")
+    if Path(robot).suffix.lower() == ".urdf":
+        return str(Path(robot).resolve()), None
     return None, str(Path(robot).resolve())
 
 
@@ -559,8 +563,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     r.add_argument("--seeds", type=int, default=20, help="sessions per cell (default 20)")
     r.add_argument("--first-seed", type=int, default=1)
     r.add_argument("--duration", type=float, default=30.0, help="session length, s")
-    r.add_argument("--robot", action="append", help=f"{BUILTIN_ROBOT} or a robot TOML; "
-                   "repeatable")
+    r.add_argument("--robot", action="append", help=f"{BUILTIN_ROBOT}, a robot TOML or a "
+                   "URDF (its guessed config); repeatable")
     r.add_argument("--world", default="rapier", choices=["rapier", "kinematic"])
     r.add_argument("--no-pushes", action="store_true", help="no shoves on the base")
     r.add_argument("--workers", type=int, help="local Ray CPUs and sessions in flight")
