@@ -11,17 +11,11 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use headsteer::wbik::{Robot, RobotConfig};
 use headsteer::{Command, Config, Controller, Simulation, SimulationSettings};
 
 fn guessed(relative: &str) -> Config {
-    let (path, text) = robot_data::urdf(relative);
-    let dir = path.parent().expect("folder");
-    let search = headsteer::urdf_load::MeshSearch::new(Some(dir), &[]);
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("robot.urdf");
-    let g = headsteer::robot_init::guess(&text, name, Some(&search)).expect("guess");
-    let config = RobotConfig::from_toml_str(&g.toml, Some(dir)).expect("config");
-    Config::from_robot(Robot::from_parts(&text, config).expect("robot")).expect("controller")
+    let (path, _) = robot_data::urdf(relative);
+    headsteer::robot_init::load_guessed(&path, &[]).expect("guessed config").0
 }
 
 /// Looking around and bobbing the head, inside the safe circle (no step).

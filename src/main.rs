@@ -249,18 +249,8 @@ fn guessed_config(
     urdf: &Path,
     package_path: &[PathBuf],
 ) -> CliResult<(Config, headsteer::robot_init::Guess)> {
-    let text = std::fs::read_to_string(urdf).map_err(|e| format!("{}: {e}", urdf.display()))?;
-    let name = urdf.file_name().map_or("robot.urdf".into(), |n| n.to_string_lossy().to_string());
-    let search =
-        headsteer::urdf_load::MeshSearch::new(urdf.parent(), package_path).with_ros_package_path();
-    let guess = headsteer::robot_init::guess(&text, &name, Some(&search))
-        .map_err(|e| format!("{}: {e}", urdf.display()))?;
-    let config = headsteer::wbik::RobotConfig::from_toml_str(&guess.toml, urdf.parent())
-        .and_then(|c| headsteer::wbik::Robot::from_parts(&text, c))
-        .map_err(|e| format!("{}: the guessed config: {e}", urdf.display()))?;
-    let config = Config::from_robot(config)
-        .map_err(|e| format!("{}: the guessed config: {e}", urdf.display()))?;
-    Ok((config, guess))
+    headsteer::robot_init::load_guessed(urdf, package_path)
+        .map_err(|e| format!("{}: {e}", urdf.display()).into())
 }
 
 /// The robot config of `--model`/`--config`, every section checked now, whichever world

@@ -6,18 +6,13 @@
 #[path = "../crates/urdf_load/tests/support/robot_data.rs"]
 mod robot_data;
 
-use headsteer::robot_init::guess;
-use headsteer::wbik::{Data, Robot, RobotConfig};
+use headsteer::robot_init::{guess, load_guessed};
+use headsteer::wbik::{Data, Robot};
 use headsteer::{Config, wbik};
 
-fn search(dir: &std::path::Path) -> headsteer::urdf_load::MeshSearch {
-    headsteer::urdf_load::MeshSearch::new(Some(dir), &[])
-}
-
-fn guessed(text: &str, name: &str, dir: &std::path::Path) -> Robot {
-    let g = guess(text, name, Some(&search(dir))).unwrap();
-    let config = RobotConfig::from_toml_str(&g.toml, Some(dir)).unwrap();
-    Robot::from_parts(text, config).unwrap()
+/// The robot of the config guessed for the URDF file at `path`.
+fn guessed(path: &std::path::Path) -> Robot {
+    load_guessed(path, &[]).unwrap().0.robot
 }
 
 /// Sole poses and CoM in the guessed half-sitting.
@@ -44,8 +39,7 @@ fn check_standing(r: &Robot, what: &str) {
 #[test]
 fn hrp2c_guess_matches_the_hand_made_config() {
     let hand = headsteer::wbik::builtin::hrp2c().unwrap();
-    let dir = hand.config.urdf.parent().unwrap().to_path_buf();
-    let g = guessed(&hand.urdf, "hrp2c.urdf", &dir);
+    let g = guessed(&hand.config.urdf);
     check_standing(&g, "hrp2c");
     assert_eq!(g.config.feet, hand.config.feet);
     assert_eq!(g.config.frames.base, hand.config.frames.base);
@@ -86,8 +80,8 @@ fn hrp2c_guess_matches_the_hand_made_config() {
 
 #[test]
 fn talos_guess_stands_as_its_srdf_half_sitting() {
-    let (path, text) = robot_data::urdf(robot_data::TALOS);
-    let g = guessed(&text, "talos_reduced.urdf", path.parent().unwrap());
+    let (path, _) = robot_data::urdf(robot_data::TALOS);
+    let g = guessed(&path);
     check_standing(&g, "TALOS");
     // TALOS's SRDF half-sitting: hip pitch −23.57°, knee 49.24°, ankle pitch −25.67°.
     for (joint, deg) in [("3", -23.57), ("4", 49.24), ("5", -25.67)] {
@@ -101,8 +95,8 @@ fn talos_guess_stands_as_its_srdf_half_sitting() {
 
 #[test]
 fn g1_guess_stands() {
-    let (path, text) = robot_data::urdf(robot_data::G1);
-    let g = guessed(&text, "g1.urdf", path.parent().unwrap());
+    let (path, _) = robot_data::urdf(robot_data::G1);
+    let g = guessed(&path);
     check_standing(&g, "G1");
     // G1 has no sole links: the soles are offsets on the ankle roll links, and the head (no
     // neck joint) is on the torso's body.
@@ -113,8 +107,8 @@ fn g1_guess_stands() {
 
 #[test]
 fn romeo_guess_stands() {
-    let (path, text) = robot_data::urdf(robot_data::ROMEO);
-    let g = guessed(&text, "romeo.urdf", path.parent().unwrap());
+    let (path, _) = robot_data::urdf(robot_data::ROMEO);
+    let g = guessed(&path);
     check_standing(&g, "Romeo");
 }
 
@@ -136,8 +130,8 @@ fn scenes_are_sized_for_the_robot() {
         headsteer::sim::scenario_scene("look-under-table", &hrp2c).unwrap(),
         Scene::under_table()
     );
-    let (path, text) = robot_data::urdf(robot_data::TALOS);
-    let talos = guessed(&text, "talos_reduced.urdf", path.parent().unwrap());
+    let (path, _) = robot_data::urdf(robot_data::TALOS);
+    let talos = guessed(&path);
     let k = scene_scale(&talos).unwrap();
     // TALOS is taller and wider-armed than hrp2c: the table's underside rises with its
     // camera, the screen moves out beyond its arms.

@@ -10,20 +10,14 @@
 mod robot_data;
 
 use headsteer::sim::soak::{self, SoakSettings};
-use headsteer::wbik::{Robot, RobotConfig};
 use headsteer::{
     Config, Controller, Kinematic, Operator, Runner, Simulation, SimulationSettings, Summary,
     scenario_scene,
 };
 
 fn guessed(relative: &str) -> Config {
-    let (path, text) = robot_data::urdf(relative);
-    let dir = path.parent().unwrap();
-    let search = headsteer::urdf_load::MeshSearch::new(Some(dir), &[]);
-    let name = path.file_name().unwrap().to_str().unwrap();
-    let g = headsteer::robot_init::guess(&text, name, Some(&search)).unwrap();
-    let config = RobotConfig::from_toml_str(&g.toml, Some(dir)).unwrap();
-    Config::from_robot(Robot::from_parts(&text, config).unwrap()).unwrap()
+    let (path, _) = robot_data::urdf(relative);
+    headsteer::robot_init::load_guessed(&path, &[]).unwrap().0
 }
 
 fn robots() -> Vec<(&'static str, Config)> {

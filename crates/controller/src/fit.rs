@@ -59,22 +59,26 @@ impl LegGeometry {
             hip_height = hip_height.min(hip_point.z - data.frame_pose(sole).translation.z);
             let l = (at(&straight, hip) - straight.frame_pose(sole).translation.vector).norm();
             leg_length = leg_length.min(l);
-            // The hip yaw: among the chain's first three joints, the most vertical axis.
-            let yaw = chain
-                .iter()
-                .take(3)
-                .max_by(|&&a, &&b| {
-                    data.joint_axis(a).z.abs().total_cmp(&data.joint_axis(b).z.abs())
-                })
-                .copied()
-                .unwrap_or(hip);
-            let lim = model.joints()[yaw].limits;
-            hip_yaw_range = hip_yaw_range.min(lim.upper.min(-lim.lower));
+            hip_yaw_range = hip_yaw_range.min(hip_yaw_range_of(model, &data, chain));
         }
         let hip_width = (hips[0] - hips[1]).xy().norm();
         let reach = (leg_length * leg_length - hip_height * hip_height).max(0.0).sqrt();
         Ok(LegGeometry { hip_width, hip_height, leg_length, reach, hip_yaw_range })
     }
+}
+
+/// The smaller side of the range of a leg's hip yaw (rad, `∞` for a continuous joint): among
+/// the first three joints of the leg's `chain` (root to foot), the one whose axis is nearest
+/// the vertical in the pose `data` was evaluated at.
+pub(crate) fn hip_yaw_range_of(model: &wbik::Model, data: &Data, chain: &[usize]) -> f64 {
+    let yaw = chain
+        .iter()
+        .take(3)
+        .max_by(|&&a, &&b| data.joint_axis(a).z.abs().total_cmp(&data.joint_axis(b).z.abs()));
+    yaw.map_or(f64::INFINITY, |&j| {
+        let lim = model.joints()[j].limits;
+        lim.upper.min(-lim.lower)
+    })
 }
 
 /// Checks the stepping parameters against the robot's legs and feet; the error names the

@@ -50,6 +50,28 @@ pub enum InitError {
     /// The URDF does not look like a biped.
     #[error("no humanoid found: {0}")]
     Shape(String),
+    /// The guessed config does not load (a guess the checks refuse).
+    #[error("the guessed config: {0}")]
+    Guessed(String),
+}
+
+/// Reads the URDF file at `path`, guesses its config ([`guess`]; meshes looked up from the
+/// URDF's folder, in `package_path`, then `ROS_PACKAGE_PATH`) and loads it with the checks
+/// of any config: the controller's config and the guess (its text and notes).
+pub fn load_guessed(
+    path: &std::path::Path,
+    package_path: &[std::path::PathBuf],
+) -> Result<(crate::Config, Guess), InitError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| wbik::ModelError::Io { path: path.to_path_buf(), reason: e.to_string() })?;
+    let name = path.file_name().map_or("robot.urdf".into(), |n| n.to_string_lossy().to_string());
+    let search = urdf_load::MeshSearch::new(path.parent(), package_path).with_ros_package_path();
+    let g = guess(&text, &name, Some(&search))?;
+    let robot = wbik::RobotConfig::from_toml_str(&g.toml, path.parent())
+        .and_then(|c| wbik::Robot::from_parts(&text, c))
+        .map_err(|e| InitError::Guessed(e.to_string()))?;
+    let config = crate::Config::from_robot(robot).map_err(|e| InitError::Guessed(e.to_string()))?;
+    Ok((config, g))
 }
 
 /// One body's geometry points (world, zero angles) and its links' CoMs.
@@ -284,16 +306,15 @@ pub fn guess(
     }
     let front =
         geo[head_body].points.iter().map(|p| p.x - head_world.x).fold(f64::NEG_INFINITY, f64::max);
-    let cam_ahead = if front.is_finite() && front > 0.0 {
-        front
-    } else {
+    // The camera at the head geometry's front; without geometry, a tenth of the leg ahead.
+    let head_front = (front.is_finite() && front > 0.0).then_some(front);
+    if head_front.is_none() {
         notes.push(
             "head_camera: no primitive head geometry: placed a tenth of the leg length ahead of \
              the head's centre of mass; put it where the camera is"
                 .into(),
         );
-        0.0
-    };
+    }
 
     // Knees: per leg, the lateral-axis joint nearest mid-leg.
     let base_link = model.bodies()[0].name.clone();
@@ -323,7 +344,7 @@ pub fn guess(
     let leg = (0..2).map(|k| (hip(k) - soles[k].2.coords).norm()).fold(f64::INFINITY, f64::min);
     let s_len = leg / HRP2C_LEG;
     let s_lat = hip_width / HRP2C_HIP_WIDTH;
-    let cam_ahead = if cam_ahead > 0.0 { cam_ahead } else { 0.1 * leg };
+    let cam_ahead = head_front.unwrap_or(0.1 * leg);
 
     // Half-sitting: each sole frame on its target by Newton steps on its leg's joints.
     let sole_frames: Vec<(String, Isometry3<f64>)> = soles
@@ -376,15 +397,14 @@ pub fn guess(
     }
 
     // The text.
-    let urdf_label = urdf_name;
-    writeln!(out, "# Robot config guessed by `headsteer robot init` from {urdf_label}.").ok();
+    writeln!(out, "# Robot config guessed by `headsteer robot init` from {urdf_name}.").ok();
     writeln!(out, "# Review every value: the guess reads the URDF's structure, not its names.")
         .ok();
     for n in &notes {
         writeln!(out, "# NOTE: {n}").ok();
     }
     writeln!(out, "\nname = \"{}\"", model.name).ok();
-    writeln!(out, "urdf = \"{urdf_label}\"").ok();
+    writeln!(out, "urdf = \"{urdf_name}\"").ok();
     writeln!(out, "\n[frames]").ok();
     writeln!(out, "base = \"{base_link}\"                 # the URDF root").ok();
     writeln!(out, "waist = \"{base_link}\"").ok();
@@ -471,16 +491,7 @@ pub fn guess(
     writeln!(out, "knee_radius = {}", r(0.06 * s_len)).ok();
     let hip_yaw = leg_joints
         .iter()
-        .filter_map(|js| {
-            js.iter()
-                .take(3)
-                .copied()
-                .max_by(|&a, &b| data.joint_axis(a).z.abs().total_cmp(&data.joint_axis(b).z.abs()))
-        })
-        .map(|j| {
-            let l = model.joints()[j].limits;
-            l.upper.min(-l.lower)
-        })
+        .map(|js| crate::fit::hip_yaw_range_of(&model, &data, js))
         .fold(f64::INFINITY, f64::min);
     let step_yaw = 40f64.min((2.0 * hip_yaw).to_degrees() - 2.0).max(5.0);
     writeln!(out, "max_step_yaw_deg = {:.1}             # ≤ 2 × the hip yaw range", step_yaw).ok();

@@ -40,18 +40,12 @@ pub fn load_config(model: Option<&str>, config: Option<&str>) -> PyResult<Config
 /// The config `headsteer robot init` guesses for the URDF at `model` (its meshes looked up
 /// from its folder and `ROS_PACKAGE_PATH`).
 fn guessed_config(model: &str) -> PyResult<Config> {
-    let path = std::path::Path::new(model);
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        errors::model(wbik::ModelError::Io { path: path.to_path_buf(), reason: e.to_string() })
-    })?;
-    let name = path.file_name().map_or("robot.urdf".into(), |n| n.to_string_lossy().to_string());
-    let search = urdf_load::MeshSearch::new(path.parent(), &[]).with_ros_package_path();
-    let guess = controller::robot_init::guess(&text, &name, Some(&search))
-        .map_err(|e| errors::config_message(&format!("{model}: {e}")))?;
-    let config = wbik::RobotConfig::from_toml_str(&guess.toml, path.parent())
-        .and_then(|c| wbik::Robot::from_parts(&text, c))
-        .map_err(|e| errors::config_message(&format!("{model}: the guessed config: {e}")))?;
-    Config::from_robot(config).map_err(errors::controller)
+    use controller::robot_init::{InitError, load_guessed};
+    match load_guessed(std::path::Path::new(model), &[]) {
+        Ok((config, _)) => Ok(config),
+        Err(InitError::Model(e)) => Err(errors::model(e)),
+        Err(e) => Err(errors::config_message(&format!("{model}: {e}"))),
+    }
 }
 
 /// As [`load_config`], with `overrides` (a dict of config sections) merged in and checked
