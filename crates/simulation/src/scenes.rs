@@ -73,8 +73,8 @@ pub fn scenario_scene(scenario: &str, robot: &Robot) -> Result<Scene, Simulation
 
 /// Checks that `name` is a scene [`scene_by_name`] knows.
 pub fn check_scene_name(name: &str) -> Result<(), SimulationError> {
-    let known = ["empty", "hidden-object", "under-table"].contains(&name)
-        || Scenario::names().any(|n| n == name);
+    let known =
+        preset_scene(name, SceneScale::ONE).is_some() || Scenario::names().any(|n| n == name);
     if known {
         Ok(())
     } else {
@@ -87,11 +87,9 @@ pub fn check_scene_name(name: &str) -> Result<(), SimulationError> {
 /// A preset scene by name, sized for `robot`: `empty`, `hidden-object`, `under-table`, or a
 /// built-in scenario's name (its scene, see [`scenario_scene`]).
 pub fn scene_by_name(name: &str, robot: &Robot) -> Result<Scene, SimulationError> {
+    check_scene_name(name)?;
     match preset_scene(name, scene_scale(robot)?) {
         Some(scene) => Ok(scene),
-        None if Scenario::names().any(|n| n == name) => scenario_scene(name, robot),
-        None => Err(SimulationError::Settings(format!(
-            "unknown scene '{name}' (known: empty, hidden-object, under-table, or a scenario name)"
-        ))),
+        None => scenario_scene(name, robot),
     }
 }
