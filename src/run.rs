@@ -154,7 +154,8 @@ where
     let start = runner.view();
     let mut logger = match log {
         Some(path) => {
-            let mut run = RunInfo::new(&scenario.name, &scenario.description, start.world);
+            let mut run = RunInfo::new(&scenario.name, &scenario.description, start.world)
+                .robot_meshes(crate::meshes::robot_meshes(&config));
             if let Some((name, props)) = scene {
                 run = run.scene(name).props(props);
             }

@@ -15,6 +15,8 @@ use headsteer::{
     scenario_scene,
 };
 
+use controller::marks::{LANDING_ERROR_M, SUPPORT_SLIP_M};
+
 fn guessed(relative: &str) -> Config {
     let (path, _) = robot_data::urdf(relative);
     headsteer::robot_init::load_guessed(&path, &[]).unwrap().0
@@ -76,7 +78,11 @@ fn line(robot: &str, s: &Summary) -> String {
 /// What every robot does in every scenario, in either world.
 fn common(robot: &str, s: &Summary) {
     assert!(!s.fell, "{robot} {}: fell at {:?} s: {:?}", s.scenario, s.fall_time_s, s.fall_reason);
-    assert_eq!(s.failures, 0, "{robot} {}: IK or stepper failures", s.scenario);
+    // The controller's own steps never fail; in Rapier a failure is a measured miss (a
+    // landing off its plan, a sliding support foot), and every such miss was reported.
+    let missed = s.max_landing_error_m.is_some_and(|m| m > LANDING_ERROR_M)
+        || s.max_support_slip_m > SUPPORT_SLIP_M;
+    assert_eq!(s.failures > 0, missed, "{robot} {}: {} failures", s.scenario, s.failures);
     assert!(s.min_zmp_margin_m > 0.0, "{robot} {}: planned ZMP left the polygon", s.scenario);
     match s.scenario.as_str() {
         "turn-on-spot" => assert!(mark(s, "turned_deg"), "{robot}: {}", line(robot, s)),

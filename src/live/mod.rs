@@ -563,7 +563,9 @@ where
         None => None,
     };
     let mut logger = {
-        let run = RunInfo::new("live", "live steering over iceoryx2", world).props(props.to_vec());
+        let run = RunInfo::new("live", "live steering over iceoryx2", world)
+            .props(props.to_vec())
+            .robot_meshes(crate::meshes::robot_meshes(config));
         let start = runner.view();
         let log_settings = LogSettings::default();
         let tap = servers.as_ref().map(|s| Box::new(s.foxglove.tap()) as Box<dyn runlog::Tap>);

@@ -48,20 +48,8 @@ pub struct CockpitInfo<'a> {
 /// The body of `/cockpit.json`.
 pub fn cockpit_json(info: &CockpitInfo<'_>) -> Result<String, WebError> {
     let config = info.config;
-    // With its visuals when urdf-rs reads them; a URDF whose visual elements it refuses (an
-    // empty texture: the model reads it without them, urdf_load) is drawn by its collisions.
-    let robot = match urdf_rs::read_from_string(&config.robot.urdf) {
-        Ok(r) => r,
-        Err(_) => {
-            urdf_load::read(&config.robot.urdf)
-                .map_err(|e| WebError::Channel(format!("the robot's URDF: {e}")))?
-                .robot
-        }
-    };
-    // Meshes are found as the Rapier world finds them.
-    let cfg = &config.robot.config;
-    let search =
-        urdf_load::MeshSearch::new(cfg.urdf.parent(), &cfg.package_path).with_ros_package_path();
+    let robot = crate::meshes::read_urdf(config).map_err(WebError::Channel)?;
+    let search = crate::meshes::mesh_search(config);
     let links: Vec<Value> = robot
         .links
         .iter()
@@ -122,7 +110,7 @@ fn visual_shapes(
     search: &urdf_load::MeshSearch,
 ) -> Vec<Value> {
     use urdf_rs::Geometry as G;
-    let rgba = colour(v.material.as_ref(), materials);
+    let rgba = crate::meshes::colour(v.material.as_ref(), materials);
     let (xyz, rpy) = (v.origin.xyz.0, v.origin.rpy.0);
     let rotation = nalgebra::UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]);
     let q = rotation.quaternion();
@@ -147,14 +135,11 @@ fn visual_shapes(
         ],
         G::Mesh { filename, scale } => {
             let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
-            let hull = urdf_load::mesh::load(filename, scale, search, None)
-                .map_err(|e| e.to_string())
-                .and_then(|m| sim_rapier::mesh_hull(&m).map_err(|e| e.to_string()));
-            match hull {
-                Ok(h) => {
+            match crate::meshes::mesh_hull(filename, scale, search) {
+                Ok((vertices, triangles)) => {
                     let positions: Vec<f32> =
-                        h.vertices.iter().flatten().map(|x| *x as f32).collect();
-                    let indices: Vec<u32> = h.triangles.iter().flatten().copied().collect();
+                        vertices.iter().flatten().map(|x| *x as f32).collect();
+                    let indices: Vec<u32> = triangles.iter().flatten().copied().collect();
                     let mesh = json!({"type": "mesh", "positions": positions, "indices": indices});
                     vec![shape(mesh, [0.0; 3])]
                 }
@@ -176,15 +161,6 @@ fn collision_shapes(c: &urdf_rs::Collision, search: &urdf_load::MeshSearch) -> V
         material: None,
     };
     visual_shapes(&visual, &[], search)
-}
-
-/// A visual's colour: its own, else its named material's, else a light grey.
-fn colour(m: Option<&urdf_rs::Material>, materials: &[urdf_rs::Material]) -> [f64; 4] {
-    let named =
-        |name: &str| materials.iter().find(|g| g.name == name).and_then(|g| g.color.clone());
-    m.and_then(|m| m.color.clone().or_else(|| named(&m.name)))
-        .map(|c| c.rgba.0)
-        .unwrap_or([0.75, 0.76, 0.78, 1.0])
 }
 
 #[cfg(test)]

@@ -16,7 +16,8 @@ use zmp_preview::{
 use crate::command::Command;
 use crate::config::Config;
 use crate::error::ControllerError;
-use crate::state::{Event, State};
+use crate::marks::{LANDING_ERROR_M, SUPPORT_SLIP_M};
+use crate::state::{Event, State, StepFailure};
 use crate::time::tick_time;
 
 /// The composed controller. Deterministic: the same config and commands give bit-identical
@@ -57,8 +58,19 @@ pub struct Controller {
     com_history: [Vector3<f64>; 2],
     planned: Vec<Footstep>,
     executed: Vec<Footstep>,
+    /// The sole targets given to the IK this tick (left, right).
+    sole_targets: [FootPose; 2],
+    /// Failures still present (reported once each until they clear): a sliding support
+    /// sole (left, right) and a planned ZMP outside the polygon.
+    slipping: [bool; 2],
+    zmp_outside: bool,
+    /// A landing of the plan under way missed: its end stance is where the soles are.
+    landing_missed: bool,
     state: State,
 }
+
+/// The largest yaw of a landing sole from its footstep, rad (5.7°).
+pub const LANDING_YAW_ERROR_RAD: f64 = 0.1;
 
 #[derive(Debug, Clone, Copy)]
 struct Frames {
@@ -214,6 +226,10 @@ impl Controller {
             com_history: [com, com],
             planned: Vec::new(),
             executed: Vec::new(),
+            sole_targets: [feet.left, feet.right],
+            slipping: [false; 2],
+            zmp_outside: false,
+            landing_missed: false,
             state,
             config,
         };
@@ -251,6 +267,7 @@ impl Controller {
         let feet = self.feet;
         self.stack.set_sole_target(zmp_preview::Foot::Left, sole_pose(&feet.left));
         self.stack.set_sole_target(zmp_preview::Foot::Right, sole_pose(&feet.right));
+        self.sole_targets = [feet.left, feet.right];
         self.stack.set_swing(None);
         // ω = 4 rad/s: a 1 mm offset is absorbed in ~1 s with a peak acceleration of 16 mm/s².
         let (omega, dt) = (4.0, self.config.controller.dt);
@@ -375,11 +392,19 @@ impl Controller {
             let (kind, scale) = planned_as;
             self.state.events.push(Event::StepPlanned { kind, scale, footsteps: plan.clone() });
         }
-        if out.phase == Phase::Steering && self.last.phase != Phase::Steering {
-            // A plan finished: stand on the new feet, head target from where the head is.
+        // A plan finished (back to steering, or on to a recovery after a failed step): stand
+        // on the new feet, head target from where the head is.
+        let standing_again = matches!(out.phase, Phase::Steering | Phase::Stopping);
+        if standing_again && self.walker.as_ref().is_some_and(|w| w.is_done()) {
             if let Some(w) = self.walker.take() {
-                self.feet = *w.planned_feet();
+                self.feet = if std::mem::take(&mut self.landing_missed) {
+                    self.state.feet
+                } else {
+                    *w.planned_feet()
+                };
             }
+            self.head_target = head;
+        } else if out.phase == Phase::Steering && self.last.phase != Phase::Steering {
             self.head_target = head;
         }
 
@@ -446,6 +471,7 @@ impl Controller {
                 let step_index = s.step_index;
                 self.stack.set_sole_target(zmp_preview::Foot::Left, sole_pose(&s.left_foot));
                 self.stack.set_sole_target(zmp_preview::Foot::Right, sole_pose(&s.right_foot));
+                self.sole_targets = [s.left_foot, s.right_foot];
                 // The supporting foot stays strictly on top; the swing foot joins the CoM level.
                 self.stack.set_swing(match s.phase {
                     SupportPhase::SingleSupport { support } => Some(support.other()),
@@ -512,10 +538,65 @@ impl Controller {
             self.gait.sole_width,
         );
         st.feet = feet;
+        let touched = self.executed.len() - st.steps;
         st.steps = self.executed.len();
         st.filtered = filtered;
         self.last = out;
+        self.check_steps(touched);
         Ok(())
+    }
+
+    /// Reports a step failure found outside the controller, in a measured world (a sole that
+    /// landed off its plan, a supporting sole sliding on the ground), during this tick: it is
+    /// counted and answered as the controller's own are ([`Event::StepFailed`] in this tick's
+    /// state, a recovery once the plan under way is walked).
+    pub fn report_step_failure(&mut self, failure: StepFailure) {
+        self.stepper.request_recovery();
+        self.state.failures += 1;
+        self.state.events.push(Event::StepFailed(failure));
+    }
+
+    /// Step failures of this tick's IK result (`touched`: touchdowns this tick), each once
+    /// while it lasts: counted, reported and answered by a recovery.
+    fn check_steps(&mut self, touched: usize) {
+        let st = &mut self.state;
+        let mut failed = Vec::new();
+        for step in &self.executed[self.executed.len() - touched..] {
+            let sole = st.feet.get(step.foot);
+            let distance_m = (sole.position - step.position).xy().norm();
+            let yaw_error_rad = zmp_preview::wrap_angle(sole.yaw - step.yaw);
+            if distance_m > LANDING_ERROR_M || yaw_error_rad.abs() > LANDING_YAW_ERROR_RAD {
+                self.landing_missed = true;
+                failed.push(StepFailure::LandingMissed {
+                    foot: step.foot,
+                    distance_m,
+                    yaw_error_rad,
+                });
+            }
+        }
+        for (k, foot) in [zmp_preview::Foot::Left, zmp_preview::Foot::Right].into_iter().enumerate()
+        {
+            let supporting = match st.support {
+                SupportPhase::DoubleSupport => true,
+                SupportPhase::SingleSupport { support } => support == foot,
+            };
+            let distance_m = (st.feet.get(foot).position - self.sole_targets[k].position).norm();
+            let slipping = supporting && distance_m > SUPPORT_SLIP_M;
+            if slipping && !self.slipping[k] {
+                failed.push(StepFailure::SupportSlipped { foot, distance_m });
+            }
+            self.slipping[k] = slipping;
+        }
+        let margin_m = st.support_polygon.signed_distance(st.zmp);
+        if margin_m < 0.0 && !self.zmp_outside {
+            failed.push(StepFailure::ZmpOutside { margin_m });
+        }
+        self.zmp_outside = margin_m < 0.0;
+        if !failed.is_empty() {
+            self.stepper.request_recovery();
+        }
+        st.failures += failed.len() as u64;
+        st.events.extend(failed.into_iter().map(Event::StepFailed));
     }
 
     fn start_walk(&mut self, plan: &[Footstep]) -> Result<(), ControllerError> {

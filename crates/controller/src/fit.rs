@@ -41,6 +41,7 @@ impl LegGeometry {
         model.forward_kinematics(&mut data, &base, &q)?;
         let mut straight = Data::new(model);
         model.forward_kinematics(&mut straight, &Pose::identity(), &vec![0.0; model.nq()])?;
+        let ik_limits = robot.config.ik_limits(model)?;
         let mut hips = Vec::new();
         let (mut leg_length, mut hip_height, mut hip_yaw_range) =
             (f64::INFINITY, f64::INFINITY, f64::INFINITY);
@@ -59,7 +60,7 @@ impl LegGeometry {
             hip_height = hip_height.min(hip_point.z - data.frame_pose(sole).translation.z);
             let l = (at(&straight, hip) - straight.frame_pose(sole).translation.vector).norm();
             leg_length = leg_length.min(l);
-            hip_yaw_range = hip_yaw_range.min(hip_yaw_range_of(model, &data, chain));
+            hip_yaw_range = hip_yaw_range.min(hip_yaw_range_of(model, &data, chain, &ik_limits));
         }
         let hip_width = (hips[0] - hips[1]).xy().norm();
         let reach = (leg_length * leg_length - hip_height * hip_height).max(0.0).sqrt();
@@ -69,15 +70,25 @@ impl LegGeometry {
 
 /// The smaller side of the range of a leg's hip yaw (rad, `∞` for a continuous joint): among
 /// the first three joints of the leg's `chain` (root to foot), the one whose axis is nearest
-/// the vertical in the pose `data` was evaluated at.
-pub(crate) fn hip_yaw_range_of(model: &wbik::Model, data: &Data, chain: &[usize]) -> f64 {
+/// the vertical in the pose `data` was evaluated at; its range the URDF's, or the config's
+/// `[ik_limits]` (`(joint, lower, upper)`, rad) where they name it: what the IK may use.
+pub(crate) fn hip_yaw_range_of(
+    model: &wbik::Model,
+    data: &Data,
+    chain: &[usize],
+    ik_limits: &[(usize, f64, f64)],
+) -> f64 {
     let yaw = chain
         .iter()
         .take(3)
         .max_by(|&&a, &&b| data.joint_axis(a).z.abs().total_cmp(&data.joint_axis(b).z.abs()));
     yaw.map_or(f64::INFINITY, |&j| {
         let lim = model.joints()[j].limits;
-        lim.upper.min(-lim.lower)
+        let (lo, hi) = ik_limits
+            .iter()
+            .find(|l| l.0 == j)
+            .map_or((lim.lower, lim.upper), |&(_, lo, hi)| (lo, hi));
+        hi.min(-lo)
     })
 }
 

@@ -43,7 +43,7 @@ pub use recorder::{Recorder, Summary};
 pub use runner::{FnObserver, Observer, ObserverError, RunError, Runner, Tick};
 pub use scenario::Scenario;
 pub use stabilizer::{Stabilizer, StabilizerSettings, StabilizerSettingsBuilder};
-pub use state::{Event, State};
+pub use state::{Event, State, StepFailure};
 pub use time::tick_time;
 
 pub use jerk_filter;

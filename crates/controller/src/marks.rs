@@ -6,6 +6,7 @@
 //! mark is never met by a robot that fell.
 
 use serde::Serialize;
+use zmp_preview::{Feet, Foot, FootPose, Footstep, SupportPhase, wrap_angle};
 
 /// hrp2c's CoM height in half-sitting, m: the scale of the length marks (tested against the
 /// built-in model).
@@ -49,6 +50,36 @@ pub(crate) struct Judged<'a> {
 pub const LANDING_ERROR_M: f64 = 0.02;
 /// The largest slip of a supporting sole between two ticks, m (measured worlds).
 pub const SUPPORT_SLIP_M: f64 = 0.005;
+
+/// How far a landed sole is from its planned step, measured from the support sole (so that
+/// a measured robot's slow drift from the controller's frame is no miss): the horizontal
+/// distance (m) and the yaw error (rad, wrapped) of `soles`' `step.foot` relative to the
+/// other sole, against `step` relative to `planned_support`, the controller's support sole.
+pub fn landing_error(soles: &Feet, planned_support: &FootPose, step: &Footstep) -> (f64, f64) {
+    let support = soles.get(step.foot.other());
+    let landed = soles.get(step.foot);
+    let off = (landed.position - support.position) - (step.position - planned_support.position);
+    let yaw = (landed.yaw - support.yaw) - (step.yaw - planned_support.yaw);
+    (off.xy().norm(), wrap_angle(yaw))
+}
+
+/// How far each supporting sole moved between two readings (m; 0 for a foot that does not
+/// support): both in double support, the stance foot in single support (of either reading).
+pub fn support_slip(
+    now: &Feet,
+    before: &Feet,
+    support: SupportPhase,
+    was: SupportPhase,
+) -> [f64; 2] {
+    let moved = |f: Foot| (now.get(f).position - before.get(f).position).norm();
+    match (support, was) {
+        (SupportPhase::DoubleSupport, SupportPhase::DoubleSupport) => Foot::ALL.map(moved),
+        (SupportPhase::SingleSupport { support: f }, _)
+        | (_, SupportPhase::SingleSupport { support: f }) => {
+            Foot::ALL.map(|g| if g == f { moved(g) } else { 0.0 })
+        }
+    }
+}
 
 /// The marks of a run of scenario `j.scenario` (the generic ones only for a scenario that is
 /// not one of the paper's).

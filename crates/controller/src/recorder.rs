@@ -4,10 +4,10 @@
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 use wbik::Pose;
-use zmp_preview::{Feet, Foot, FootPose, SupportPhase, wrap_angle};
+use zmp_preview::{Feet, SupportPhase, wrap_angle};
 
 use crate::config::Config;
-use crate::marks::{Judged, PassMark, pass_marks};
+use crate::marks::{Judged, PassMark, landing_error, pass_marks, support_slip};
 use crate::plant::Observation;
 use crate::runner::{Observer, ObserverError, Tick};
 use crate::state::State;
@@ -239,17 +239,8 @@ impl Recorder {
             self.last_touchdown = s.tick;
         }
         // A supporting foot must not move: both in double support, the stance foot else.
-        let moved = |a: &FootPose, b: &FootPose| (a.position - b.position).norm();
-        let (dl, dr) = (moved(&feet.left, &prev.feet.left), moved(&feet.right, &prev.feet.right));
-        let slip = match (s.support, prev.support) {
-            (SupportPhase::DoubleSupport, SupportPhase::DoubleSupport) => dl.max(dr),
-            (SupportPhase::SingleSupport { support }, _)
-            | (_, SupportPhase::SingleSupport { support }) => match support {
-                Foot::Left => dl,
-                Foot::Right => dr,
-            },
-        };
-        m.max_support_slip_m = m.max_support_slip_m.max(slip);
+        let [dl, dr] = support_slip(feet, &prev.feet, s.support, prev.support);
+        m.max_support_slip_m = m.max_support_slip_m.max(dl).max(dr);
         m.steps = s.steps;
         m.com_height_min_m = m.com_height_min_m.min(com.z);
         m.com_height_drop_m = m.com_height_start_m - m.com_height_min_m;
@@ -289,10 +280,8 @@ impl Observer for Recorder {
                     && let Some(step) =
                         tick.executed.checked_sub(1).and_then(|i| tick.planned.get(i))
                 {
-                    let support = step.foot.other();
-                    let landed = o.soles[step.foot].position - o.soles[support].position;
-                    let planned = step.position - s.feet.get(support).position;
-                    let miss = (landed - planned).xy().norm();
+                    let soles = Feet { left: o.soles[0], right: o.soles[1] };
+                    let (miss, _) = landing_error(&soles, s.feet.get(step.foot.other()), step);
                     let worst = self.summary.max_landing_error_m.get_or_insert(0.0);
                     *worst = worst.max(miss);
                 }

@@ -491,7 +491,7 @@ pub fn guess(
     writeln!(out, "knee_radius = {}", r(0.06 * s_len)).ok();
     let hip_yaw = leg_joints
         .iter()
-        .map(|js| crate::fit::hip_yaw_range_of(&model, &data, js))
+        .map(|js| crate::fit::hip_yaw_range_of(&model, &data, js, &[]))
         .fold(f64::INFINITY, f64::min);
     let step_yaw = 40f64.min((2.0 * hip_yaw).to_degrees() - 2.0).max(5.0);
     writeln!(out, "max_step_yaw_deg = {:.1}             # ≤ 2 × the hip yaw range", step_yaw).ok();

@@ -5,17 +5,18 @@
 //! The runner reads no clock: a live loop keeps its clock outside and calls
 //! [`Runner::tick`] on its deadlines.
 
-use zmp_preview::{Foot, Footstep};
+use zmp_preview::{Feet, Foot, Footstep, SupportPhase};
 
 use crate::command::Command;
 use crate::controller::Controller;
 use crate::error::ControllerError;
+use crate::marks::{LANDING_ERROR_M, SUPPORT_SLIP_M, landing_error, support_slip};
 use crate::operator::Operator;
 use crate::plant::{Observation, Plant};
 use crate::recorder::{Recorder, Summary};
 use crate::scenario::Scenario;
 use crate::stabilizer::{FootReading, Stabilizer, StabilizerSettings};
-use crate::state::State;
+use crate::state::{State, StepFailure};
 
 /// One tick as observers see it (after the tick; the start has `state.tick == 0`).
 #[derive(Debug, Clone, Copy)]
@@ -89,13 +90,23 @@ pub struct Runner<P: Plant> {
     plant: P,
     command: Command,
     q_command: Vec<f64>,
+    measured: Measured,
+}
+
+/// What the runner checks the measured robot by, tick to tick: its soles, support and steps
+/// at the last observation, and which supporting soles are sliding.
+#[derive(Debug, Default)]
+struct Measured {
+    last: Option<(Feet, SupportPhase, usize)>,
+    slipping: [bool; 2],
 }
 
 impl<P: Plant> Runner<P> {
     /// `controller` driving `plant`, open loop (no stabilizer).
     pub fn new(controller: Controller, plant: P) -> Runner<P> {
         let q_command = controller.state().q.clone();
-        Runner { controller, stabilizer: None, plant, command: Command::ZERO, q_command }
+        let measured = Measured::default();
+        Runner { controller, stabilizer: None, plant, command: Command::ZERO, q_command, measured }
     }
 
     /// With the [stabilizer](StabilizerSettings) between the controller's joints and the
@@ -130,7 +141,45 @@ impl<P: Plant> Runner<P> {
             _ => self.q_command.copy_from_slice(&s.q),
         }
         self.plant.step(&self.q_command)?;
+        self.check_measured();
         Ok(self.view())
+    }
+
+    /// The step failures a measured world shows (the pass marks' tolerances): a sole landed
+    /// more than 2 cm off its plan relative to the support sole, a supporting sole
+    /// moving more than 5 mm in a tick (reported once while it slides). Each is reported to
+    /// the controller, which counts it and recovers.
+    fn check_measured(&mut self) {
+        let Some(o) = self.plant.observation() else { return };
+        let soles = Feet { left: o.soles[0], right: o.soles[1] };
+        let s = self.controller.state();
+        let mut failed = Vec::new();
+        if let Some((before, was, steps)) = self.measured.last {
+            let executed = self.controller.executed_footsteps();
+            for step in executed.iter().take(s.steps).skip(steps) {
+                let (distance_m, yaw_error_rad) =
+                    landing_error(&soles, s.feet.get(step.foot.other()), step);
+                if distance_m > LANDING_ERROR_M {
+                    failed.push(StepFailure::LandingMissed {
+                        foot: step.foot,
+                        distance_m,
+                        yaw_error_rad,
+                    });
+                }
+            }
+            let slip = support_slip(&soles, &before, s.support, was);
+            for (k, foot) in Foot::ALL.into_iter().enumerate() {
+                let sliding = slip[k] > SUPPORT_SLIP_M;
+                if sliding && !self.measured.slipping[k] {
+                    failed.push(StepFailure::SupportSlipped { foot, distance_m: slip[k] });
+                }
+                self.measured.slipping[k] = sliding;
+            }
+        }
+        self.measured.last = Some((soles, s.support, s.steps));
+        for f in failed {
+            self.controller.report_step_failure(f);
+        }
     }
 
     /// Runs `commands`, one a tick, handing every tick to `observers` in order. Stops at the

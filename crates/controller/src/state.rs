@@ -69,6 +69,58 @@ pub enum Event {
     CommandRefused(CommandError),
     /// The tick failed; the configuration was kept as it was.
     Failed(ControllerError),
+    /// The IK did not do what a step asked (counted in [`State::failures`]): the stepper
+    /// recovers to half-sitting once the plan under way is walked
+    /// ([`stepper::Trigger::Failure`]).
+    StepFailed(StepFailure),
+}
+
+/// How a step failed in the controller's own kinematics (the tolerances are the pass marks',
+/// [`crate::marks`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepFailure {
+    /// At touchdown the swing sole is more than `LANDING_ERROR_M` (2 cm) from its footstep,
+    /// or turned more than `LANDING_YAW_ERROR_RAD` (0.1 rad) from it; the controller stands
+    /// on where the sole is, not where it was planned.
+    LandingMissed {
+        /// The swing foot.
+        foot: Foot,
+        /// Horizontal distance between the sole and its footstep, m.
+        distance_m: f64,
+        /// Sole yaw minus footstep yaw, wrapped, rad.
+        yaw_error_rad: f64,
+    },
+    /// A supporting sole left its target by more than `SUPPORT_SLIP_M` (5 mm).
+    SupportSlipped {
+        /// The supporting foot.
+        foot: Foot,
+        /// Distance between the sole and its target, m.
+        distance_m: f64,
+    },
+    /// The ZMP of the planned motion left the support polygon.
+    ZmpOutside {
+        /// Signed distance of the ZMP from the polygon's edge, m (negative: outside).
+        margin_m: f64,
+    },
+}
+
+impl std::fmt::Display for StepFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StepFailure::LandingMissed { foot, distance_m, yaw_error_rad } => write!(
+                f,
+                "{} foot landed {distance_m:.3} m and {:.1} deg off its footstep",
+                foot.name(),
+                yaw_error_rad.to_degrees()
+            ),
+            StepFailure::SupportSlipped { foot, distance_m } => {
+                write!(f, "supporting {} foot slid {distance_m:.3} m off its place", foot.name())
+            }
+            StepFailure::ZmpOutside { margin_m } => {
+                write!(f, "planned ZMP {:.3} m outside the support polygon", -margin_m)
+            }
+        }
+    }
 }
 
 impl Event {
@@ -88,6 +140,7 @@ impl Event {
             Event::RecoveryImpossible { .. } => "recovery_impossible",
             Event::CommandRefused(_) => "command_refused",
             Event::Failed(_) => "failed",
+            Event::StepFailed(_) => "step_failed",
         }
     }
 }
@@ -110,6 +163,9 @@ impl std::fmt::Display for Event {
             }
             Event::StepTriggered(Trigger::Lean { tilt, .. }) => {
                 write!(f, "step triggered: waist lean {:.1} deg", tilt.to_degrees())
+            }
+            Event::StepTriggered(Trigger::Failure) => {
+                write!(f, "step triggered: a failed step, recovering to half-sitting")
             }
             Event::StepTriggered(Trigger::Yaw { relative_yaw }) => {
                 write!(
@@ -144,6 +200,7 @@ impl std::fmt::Display for Event {
             }
             Event::CommandRefused(why) => write!(f, "command refused: {why}"),
             Event::Failed(e) => write!(f, "tick failed, configuration kept: {e}"),
+            Event::StepFailed(why) => write!(f, "step failed: {why}"),
         }
     }
 }
@@ -185,7 +242,8 @@ pub struct State {
     pub refused: bool,
     /// Commands refused so far.
     pub refused_total: u64,
-    /// IK or stepper failures so far (each left the configuration unchanged).
+    /// Failures so far: ticks whose IK or stepper failed (each left the configuration
+    /// unchanged) and steps that failed ([`Event::StepFailed`]).
     pub failures: u64,
     /// What happened during this tick, in order.
     pub events: Vec<Event>,

@@ -14,6 +14,7 @@
 //! | `/tf` | `foxglove.FrameTransforms` | every `visual_period` ticks |
 //! | `/scene` | `foxglove.SceneUpdate` | every `visual_period` ticks (with the props) |
 //! | `/scene/footprints` | `foxglove.SceneUpdate` | tick 0 and on change |
+//! | `/scene/robot` | `foxglove.SceneUpdate` | once, when the robot has mesh visuals |
 //! | `/robot_description` | `std_msgs/String` | once (the URDF) |
 //! | `/log` | `foxglove.Log` | on events |
 //! | `/sim/measured` | `headsteer.SimMeasured` | every tick of a measured world |
@@ -60,6 +61,8 @@ pub mod topics {
     pub const SCENE: &str = "/scene";
     /// Planned and executed footprints.
     pub const SCENE_FOOTPRINTS: &str = "/scene/footprints";
+    /// The robot's mesh visuals as triangles, each locked to its link's frame of `/tf`.
+    pub const SCENE_ROBOT: &str = "/scene/robot";
     /// The URDF.
     pub const ROBOT_DESCRIPTION: &str = "/robot_description";
     /// Phase changes, steps, refused commands, failures.
@@ -164,6 +167,27 @@ pub struct RunInfo {
     /// The world's props, drawn as the entity `props` of every `/scene` update (none: the
     /// entity is left out, and the file is the same as before props were logged).
     pub props: Vec<PropBox>,
+    /// The robot's mesh visuals, drawn once on `/scene/robot` locked to their links' frames
+    /// (none: the channel is left out). A Foxglove viewer cannot fetch a URDF's
+    /// `package://` meshes itself; the primitives it draws from `/robot_description`.
+    pub robot_meshes: Vec<LinkMesh>,
+}
+
+/// One mesh visual of a link as triangles (plain data: the logger reads no mesh file).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkMesh {
+    /// The link (a frame of `/tf`).
+    pub link: String,
+    /// The visual's origin in the link frame (m).
+    pub position: [f64; 3],
+    /// Its orientation in the link frame, `[x, y, z, w]`.
+    pub orientation: [f64; 4],
+    /// Vertices in the visual's frame, scaled (m).
+    pub vertices: Vec<[f64; 3]>,
+    /// Triangles, counter-clockwise seen from outside, indices into `vertices`.
+    pub triangles: Vec<[u32; 3]>,
+    /// Colour, linear RGBA in [0, 1].
+    pub rgba: [f32; 4],
 }
 
 /// A static box of the scene, as `/scene` draws it (plain data: the logger knows no
@@ -211,6 +235,7 @@ impl RunInfo {
             world: world.to_string(),
             scene: None,
             props: Vec::new(),
+            robot_meshes: Vec::new(),
         }
     }
 
@@ -223,6 +248,12 @@ impl RunInfo {
     /// With these props on `/scene`.
     pub fn props(mut self, props: Vec<PropBox>) -> RunInfo {
         self.props = props;
+        self
+    }
+
+    /// With the robot's mesh visuals on `/scene/robot`.
+    pub fn robot_meshes(mut self, meshes: Vec<LinkMesh>) -> RunInfo {
+        self.robot_meshes = meshes;
         self
     }
 }

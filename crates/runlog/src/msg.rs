@@ -464,6 +464,16 @@ pub(crate) struct Line<'a> {
     pub indices: &'a [u32],
 }
 
+/// `foxglove.TriangleListPrimitive`.
+#[derive(Debug, Serialize)]
+pub(crate) struct Triangles {
+    pub pose: FxPose,
+    pub points: Vec<V3>,
+    pub color: Color,
+    pub colors: [Color; 0],
+    pub indices: Vec<u32>,
+}
+
 #[derive(Debug, Serialize)]
 pub(crate) struct Duration {
     pub sec: i32,
@@ -483,7 +493,7 @@ pub(crate) struct Entity<'a> {
     pub spheres: &'a [Primitive],
     pub cylinders: [(); 0],
     pub lines: &'a [Line<'a>],
-    pub triangles: [(); 0],
+    pub triangles: &'a [Triangles],
     pub texts: [(); 0],
     pub models: [(); 0],
 }

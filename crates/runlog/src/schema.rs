@@ -364,6 +364,17 @@ pub fn scene_update() -> Value {
             ("indices", array(json!({ "type": "integer", "minimum": 0 }), "Indices into points")),
         ],
     );
+    let triangles = object(
+        "foxglove.TriangleListPrimitive",
+        "A primitive representing a set of triangles or a surface tiled by triangles",
+        vec![
+            ("pose", pose("Origin of triangles relative to reference frame")),
+            ("points", array(vector3("foxglove.Point3", "a point"), "Vertices")),
+            ("color", color("Solid color to use for the whole shape")),
+            ("colors", array(color("a color"), "Per-vertex colors")),
+            ("indices", array(json!({ "type": "integer", "minimum": 0 }), "Indices into points")),
+        ],
+    );
     let text = object(
         "foxglove.TextPrimitive",
         "A primitive representing a text label",
@@ -396,7 +407,7 @@ pub fn scene_update() -> Value {
             ("spheres", array(sphere, "Sphere primitives")),
             ("cylinders", array(any(), "Cylinder primitives")),
             ("lines", array(line, "Line primitives")),
-            ("triangles", array(any(), "Triangle list primitives")),
+            ("triangles", array(triangles, "Triangle list primitives")),
             ("texts", array(text, "Text primitives")),
             ("models", array(any(), "Model primitives")),
         ],

@@ -13,10 +13,11 @@ use zmp_preview::FootPose;
 use crate::msg::{
     CameraCalibrationMsg, Color, ControllerStateMsg, Duration, Entity, FootstepMsg, FootstepsMsg,
     FrameTransform, FrameTransforms, FxPose, InputMsg, Level, Line, LogMsg, Primitive, Q4,
-    RawImageMsg, SceneUpdate, SimMeasuredMsg, StringMsg, Time, V3, nanos, phase_name,
+    RawImageMsg, SceneUpdate, SimMeasuredMsg, StringMsg, Time, Triangles, V3, nanos, phase_name,
 };
 use crate::{
-    FORMAT, LogError, LogSettings, META_NAME, PropBox, RunInfo, WORLD_FRAME, schema, topics,
+    FORMAT, LinkMesh, LogError, LogSettings, META_NAME, PropBox, RunInfo, WORLD_FRAME, schema,
+    topics,
 };
 
 struct Channels {
@@ -293,6 +294,32 @@ impl<W: Write + Seek> Logger<W> {
             none(),
         )?;
         sink.put(robot, 0, &StringMsg { data: config.robot.urdf.clone() })?;
+        if !run.robot_meshes.is_empty() {
+            let ch = sink.channel(
+                topics::SCENE_ROBOT,
+                schema::names::SCENE_UPDATE,
+                schema::scene_update(),
+                none(),
+            )?;
+            let shapes: Vec<(String, [Triangles; 1])> = run
+                .robot_meshes
+                .iter()
+                .enumerate()
+                .map(|(i, m)| (format!("robot/{}/{i}", m.link), [triangles(m)]))
+                .collect();
+            let entities: Vec<Entity> = run
+                .robot_meshes
+                .iter()
+                .zip(&shapes)
+                .map(|(m, (id, tri))| Entity {
+                    frame_id: &m.link,
+                    frame_locked: true,
+                    triangles: tri,
+                    ..entity(Time::from_nanos(0), id, &[], &[])
+                })
+                .collect();
+            sink.put(ch, 0, &SceneUpdate { deletions: [], entities: &entities })?;
+        }
 
         let feet = config.robot.config.feet;
         let state = start.state;
@@ -381,6 +408,7 @@ impl<W: Write + Seek> Logger<W> {
                 Event::CommandRefused(why) => {
                     (Level::Warning, ControllerError::Command(*why).to_string())
                 }
+                Event::StepFailed(why) => (Level::Warning, format!("step failed: {why}")),
                 Event::Failed(_) => (
                     Level::Error,
                     format!(
@@ -613,6 +641,22 @@ impl<W: Write + Seek> Logger<W> {
     }
 }
 
+/// A mesh visual as a triangle list (one entity a visual, `robot/LINK/INDEX`).
+fn triangles(m: &LinkMesh) -> Triangles {
+    let [x, y, z, w] = m.orientation;
+    let [r, g, b, a] = m.rgba;
+    Triangles {
+        pose: FxPose {
+            position: V3::new(m.position[0], m.position[1], m.position[2]),
+            orientation: Q4 { x: x as f32, y: y as f32, z: z as f32, w: w as f32 },
+        },
+        points: m.vertices.iter().map(|v| V3::new(v[0], v[1], v[2])).collect(),
+        color: Color::rgba(r, g, b, a),
+        colors: [],
+        indices: m.triangles.iter().flatten().copied().collect(),
+    }
+}
+
 fn prop_cube(p: &PropBox) -> Primitive {
     let [x, y, z, w] = p.orientation;
     let [r, g, b, a] = p.rgba;
@@ -678,7 +722,7 @@ fn entity<'a>(
         spheres,
         cylinders: [],
         lines,
-        triangles: [],
+        triangles: &[],
         texts: [],
         models: [],
     }

@@ -48,9 +48,16 @@
 //!   arrives (having been false since the plan), a translation returns to Steering; a
 //!   rotation goes on with its next step directly (no new stop or straightening) until it
 //!   ends, then returns to Steering.
-//! - **Recovering**: no safe step exists in the wanted direction; the user is overruled, a
-//!   recovery plan is walked and [`StepperOutput::face_yaw`] tells the controller to turn chest
-//!   and waist to where the head looks. Back to Steering when the walker is done.
+//! - **Recovering**: no safe step exists in the wanted direction, or a step failed; the user
+//!   is overruled, a recovery plan is walked and [`StepperOutput::face_yaw`] tells the
+//!   controller to turn chest and waist to where the head looks. Back to Steering when the
+//!   walker is done.
+//!
+//! A failed step (the controller's landing off its target, a sliding support foot, a
+//! planned ZMP outside the polygon) asks for a recovery with [`Stepper::request_recovery`]:
+//! the trigger [`Trigger::Failure`] then fires at once while steering, replaces a pending
+//! trigger while stopping or straightening, and fires after the plan under way otherwise; it
+//! goes through Stopping and Straightening to the recovery plan like the others.
 //!
 //! `lock_position_input` is true in every phase but Steering: the user's position input is
 //! locked out, head yaw and pitch still follow the user.

@@ -120,6 +120,10 @@ pub enum Trigger {
         /// Head yaw minus waist yaw, wrapped (rad).
         relative_yaw: f64,
     },
+    /// A step failed (the controller found a landing off its target, a support foot sliding
+    /// or its planned ZMP outside the support polygon) and asked for a recovery
+    /// ([`Stepper::request_recovery`]): the head is stopped and a recovery plan walked.
+    Failure,
 }
 
 /// The kind of an emitted plan.
@@ -247,6 +251,8 @@ pub struct Stepper {
     /// Head yaw of the previous tick and the yaw rate measured then (rad, rad/s).
     last_head_yaw: Option<f64>,
     head_yaw_rate: f64,
+    /// A recovery asked for by [`Stepper::request_recovery`], not yet started.
+    recovery_requested: bool,
 }
 
 impl Stepper {
@@ -260,6 +266,7 @@ impl Stepper {
             last_step: None,
             last_head_yaw: None,
             head_yaw_rate: 0.0,
+            recovery_requested: false,
         })
     }
 
@@ -292,6 +299,23 @@ impl Stepper {
         self.last_step = None;
         self.last_head_yaw = None;
         self.head_yaw_rate = 0.0;
+        self.recovery_requested = false;
+    }
+
+    /// Asks for a recovery to the half-sitting stance after a failed step ([`Trigger::Failure`]).
+    /// Taken at the next [`update`](Stepper::update): at once while steering (the head is
+    /// stopped, chest and waist straightened, then the recovery plan is walked), in place of
+    /// the pending trigger while stopping or straightening, and after the plan being walked
+    /// otherwise (a step under way is finished, not cut). Ignored while recovering: a
+    /// recovery that fails is not recovered again.
+    pub fn request_recovery(&mut self) {
+        self.recovery_requested = self.phase() != Phase::Recovering;
+    }
+
+    /// Whether a recovery asked for by [`request_recovery`](Stepper::request_recovery) has
+    /// not started yet.
+    pub fn recovery_requested(&self) -> bool {
+        self.recovery_requested
     }
 
     /// One control tick. Errors (non-finite input, time going back) leave the stepper
@@ -315,12 +339,20 @@ impl Stepper {
         let p = &self.params;
         match self.state {
             State::Steering => {
-                if let Some(trigger) = trigger(p, input) {
+                let fired = if self.recovery_requested {
+                    self.recovery_requested = false;
+                    Some(Trigger::Failure)
+                } else {
+                    trigger(p, input)
+                };
+                if let Some(trigger) = fired {
                     events.push(StepperEvent::Triggered(trigger));
                     self.state = State::Stopping { since: t, trigger };
                 }
             }
             State::Stopping { since, trigger } => {
+                let trigger = take_request(&mut self.recovery_requested, trigger);
+                self.state = State::Stopping { since, trigger };
                 let elapsed = t - since;
                 let stopped = input.head_stopped && elapsed + TIME_EPS >= p.stop_time;
                 let timed_out = !stopped && elapsed + TIME_EPS >= p.stop_timeout;
@@ -330,9 +362,12 @@ impl Stepper {
                 }
             }
             State::Straightening { since, trigger } => {
+                let trigger = take_request(&mut self.recovery_requested, trigger);
+                self.state = State::Straightening { since, trigger };
                 if t - since + TIME_EPS >= p.straighten_time {
                     events.push(StepperEvent::Straightened);
                     let first = match trigger {
+                        Trigger::Failure => None,
                         Trigger::SafeCircle { direction, .. } | Trigger::Lean { direction, .. } => {
                             self.first_translation(input, direction, &mut events)
                         }
@@ -347,12 +382,18 @@ impl Stepper {
                         Some((mode, step, scale)) => {
                             self.start_steps(mode, &input.feet, step, scale, &mut events)
                         }
-                        None => self.start_recovery(input, &mut events),
+                        None => {
+                            let no_safe_step = trigger != Trigger::Failure;
+                            self.start_recovery(input, no_safe_step, &mut events)
+                        }
                     });
                 }
             }
             State::Stepping { mode, busy_seen, after, walked_at } => {
-                if walked_at.is_some() {
+                if walked_at.is_some() && self.recovery_requested {
+                    // Between two rotation steps: the turn ends here.
+                    self.fail_over(t, &mut events);
+                } else if walked_at.is_some() {
                     plan = self.continue_rotation(input, &mut events);
                 } else if !input.walking_done {
                     self.state = State::Stepping { mode, busy_seen: true, after, walked_at };
@@ -362,6 +403,13 @@ impl Stepper {
                             events
                                 .push(StepperEvent::PlanCompleted { kind: PlanKind::Translation });
                             self.state = State::Steering;
+                            if self.recovery_requested {
+                                self.fail_over(t, &mut events);
+                            }
+                        }
+                        Mode::Rotation if self.recovery_requested => {
+                            events.push(StepperEvent::PlanCompleted { kind: PlanKind::Rotation });
+                            self.fail_over(t, &mut events);
                         }
                         Mode::Rotation => {
                             events.push(StepperEvent::PlanCompleted { kind: PlanKind::Rotation });
@@ -373,6 +421,7 @@ impl Stepper {
                 }
             }
             State::Recovering { busy_seen, after, face_yaw } => {
+                self.recovery_requested = false;
                 if !input.walking_done {
                     self.state = State::Recovering { busy_seen: true, after, face_yaw };
                 } else if busy_seen {
@@ -421,14 +470,26 @@ impl Stepper {
         vec![step]
     }
 
+    /// After a plan, the recovery asked for: stop the head, straighten, then recover.
+    fn fail_over(&mut self, t: f64, events: &mut Vec<StepperEvent>) {
+        self.recovery_requested = false;
+        events.push(StepperEvent::Triggered(Trigger::Failure));
+        self.state = State::Stopping { since: t, trigger: Trigger::Failure };
+    }
+
     /// Enters `Recovering` with a recovery plan, or falls back to `Steering` when none exists.
+    /// `no_safe_step`: the reason is that no step passed its checks (reported as
+    /// [`StepperEvent::NoSafeStep`]), not a failure.
     fn start_recovery(
         &mut self,
         input: &StepperInput,
+        no_safe_step: bool,
         events: &mut Vec<StepperEvent>,
     ) -> Vec<Footstep> {
         let p = &self.params;
-        events.push(StepperEvent::NoSafeStep);
+        if no_safe_step {
+            events.push(StepperEvent::NoSafeStep);
+        }
         match recovery_plan(p, &input.feet, input.head_ground, input.head_yaw) {
             Ok(steps) => {
                 let after = recovery_stance(p, &input.feet, input.head_ground, input.head_yaw);
@@ -499,7 +560,7 @@ impl Stepper {
         let wanted = rotation_step(p, feet, next, target_yaw);
         Some(match fit(p, feet, &wanted, events) {
             Some((step, scale)) => self.start_steps(Mode::Rotation, feet, step, scale, events),
-            None => self.start_recovery(input, events),
+            None => self.start_recovery(input, true, events),
         })
     }
 
@@ -530,6 +591,11 @@ impl Stepper {
             events,
         }
     }
+}
+
+/// A pending trigger, replaced by [`Trigger::Failure`] when a recovery was asked for.
+fn take_request(requested: &mut bool, trigger: Trigger) -> Trigger {
+    if std::mem::take(requested) { Trigger::Failure } else { trigger }
 }
 
 /// Fits a wanted step, logging the rejected scales.

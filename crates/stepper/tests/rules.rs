@@ -798,3 +798,100 @@ fn non_finite_input_is_an_error_and_changes_nothing() {
     }
     assert_eq!(outputs, reference, "bad inputs left no trace");
 }
+
+// ---------------------------------------------------------------- recovery after a failure
+
+#[test]
+fn a_failure_while_steering_stops_straightens_and_recovers() {
+    // A stance off the recovery one (feet 0.24 m apart, the head turned): a recovery walks.
+    let feet = Feet { left: FootPose::new(0.0, 0.12, 0.0), right: FootPose::new(0.0, -0.12, 0.0) };
+    let mut s = stepper();
+    let mut inp = input(0.0, feet);
+    inp.head_yaw = 0.2;
+    inp.waist_yaw = 0.2;
+    assert_eq!(s.update(&inp).unwrap().phase, Phase::Steering, "no trigger of its own");
+    s.request_recovery();
+    assert!(s.recovery_requested());
+    inp.time = DT;
+    let out = s.update(&inp).unwrap();
+    assert_eq!(out.phase, Phase::Stopping);
+    assert_eq!(out.events, vec![StepperEvent::Triggered(Trigger::Failure)]);
+    assert!(!s.recovery_requested(), "taken");
+    inp.head_stopped = true;
+    let (k, plan) = run_to_plan(&mut s, inp.clone(), 2);
+    // The usual stop (0.25 s) and straightening (1 s) first.
+    let p = StepperParams::default();
+    assert!(k as f64 * DT + 1e-9 >= DT + p.stop_time + p.straighten_time, "{k}");
+    assert_eq!(s.phase(), Phase::Recovering);
+    assert_recovery_stance(&apply(&feet, &plan), inp.head_ground, 0.2);
+    walk_with_preview(&feet, &plan);
+}
+
+#[test]
+fn a_failure_during_a_step_recovers_after_it_not_instead_of_it() {
+    let feet = stance();
+    let mut s = stepper();
+    let mut inp = input(0.0, feet);
+    inp.head_ground = Vector2::new(0.07, 0.0);
+    inp.head_motion = Vector2::new(1.0, 0.0);
+    inp.head_stopped = true;
+    let (k, plan) = run_to_plan(&mut s, inp.clone(), 0);
+    assert_eq!(s.phase(), Phase::Stepping);
+    let after = apply(&feet, &plan);
+    // The step is under way when its landing is found off target.
+    inp.walking_done = false;
+    inp.time = (k + 1) as f64 * DT;
+    s.update(&inp).unwrap();
+    s.request_recovery();
+    inp.time = (k + 2) as f64 * DT;
+    let out = s.update(&inp).unwrap();
+    assert_eq!(out.phase, Phase::Stepping, "the step is finished, not cut");
+    assert!(out.plan.is_none() && s.recovery_requested());
+    inp.walking_done = true;
+    inp.feet = after;
+    inp.head_ground = after.center();
+    inp.time = (k + 3) as f64 * DT;
+    let out = s.update(&inp).unwrap();
+    assert_eq!(
+        out.events,
+        vec![
+            StepperEvent::PlanCompleted { kind: PlanKind::Translation },
+            StepperEvent::Triggered(Trigger::Failure)
+        ]
+    );
+    assert_eq!(out.phase, Phase::Stopping);
+    let (_, recovery) = run_to_plan(&mut s, inp.clone(), k + 4);
+    assert_eq!(s.phase(), Phase::Recovering);
+    assert_recovery_stance(&apply(&after, &recovery), after.center(), 0.0);
+}
+
+#[test]
+fn a_failure_replaces_a_pending_trigger_and_is_not_recovered_again() {
+    // A yaw trigger is pending (stopping) when the failure comes: the plan is a recovery,
+    // without the no-safe-step event (every step would have been safe).
+    let feet = stance();
+    let mut s = stepper();
+    let mut inp = input(0.0, feet);
+    inp.head_yaw = deg(45.0);
+    inp.head_stopped = true;
+    assert_eq!(s.update(&inp).unwrap().phase, Phase::Stopping);
+    s.request_recovery();
+    let mut all = Vec::new();
+    let mut plan = None;
+    for k in 1..2000u64 {
+        inp.time = k as f64 * DT;
+        let out = s.update(&inp).unwrap();
+        all.extend(out.events);
+        if let Some(p) = out.plan {
+            plan = Some(p);
+            break;
+        }
+    }
+    let plan = plan.expect("a plan");
+    assert_eq!(s.phase(), Phase::Recovering);
+    assert!(!all.contains(&StepperEvent::NoSafeStep), "{all:?}");
+    assert_recovery_stance(&apply(&feet, &plan), inp.head_ground, deg(45.0));
+    // While recovering, a further failure asks for nothing.
+    s.request_recovery();
+    assert!(!s.recovery_requested());
+}
