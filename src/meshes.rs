@@ -32,10 +32,9 @@ pub fn mesh_hull(
     filename: &str,
     scale: [f64; 3],
     search: &MeshSearch,
-) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>), String> {
+) -> Result<sim_rapier::ConvexPart, String> {
     let mesh = urdf_load::mesh::load(filename, scale, search, None).map_err(|e| e.to_string())?;
-    let hull = sim_rapier::mesh_hull(&mesh).map_err(|e| e.to_string())?;
-    Ok((hull.vertices, hull.triangles))
+    sim_rapier::mesh_hull(&mesh).map_err(|e| e.to_string())
 }
 
 /// A visual's colour: its own, else its named material's, else a light grey.
@@ -70,7 +69,7 @@ pub fn robot_meshes(config: &Config) -> Vec<LinkMesh> {
             let urdf_rs::Geometry::Mesh { filename, scale } = geometry else { continue };
             let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
             match mesh_hull(filename, scale, &search) {
-                Ok((vertices, triangles)) => {
+                Ok(sim_rapier::ConvexPart { vertices, triangles }) => {
                     let [r, p, y] = origin.rpy.0;
                     let q = nalgebra::UnitQuaternion::from_euler_angles(r, p, y);
                     let q = q.quaternion();

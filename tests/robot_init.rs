@@ -73,9 +73,13 @@ fn hrp2c_guess_matches_the_hand_made_config() {
         (guessed.alpha_y, paper.alpha_y),
         (guessed.max_reach, paper.max_reach),
         (guessed.recovery_feet_distance, paper.recovery_feet_distance),
+        // The knee model, measured: the thigh box 0.11 m wide + 2 × 5 mm, and the knee ahead
+        // of the sole as the default's 0.30 m shin leaning 24° (0.122 m).
+        (guessed.knee_radius, paper.knee_radius),
     ] {
         assert!((a - b).abs() < 1e-3, "{a} vs {b}");
     }
+    assert!((guessed.knee_forward - 0.30 * 24f64.to_radians().sin()).abs() < 3e-3);
 }
 
 #[test]

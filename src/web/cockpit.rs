@@ -136,7 +136,7 @@ fn visual_shapes(
         G::Mesh { filename, scale } => {
             let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
             match crate::meshes::mesh_hull(filename, scale, search) {
-                Ok((vertices, triangles)) => {
+                Ok(sim_rapier::ConvexPart { vertices, triangles }) => {
                     let positions: Vec<f32> =
                         vertices.iter().flatten().map(|x| *x as f32).collect();
                     let indices: Vec<u32> = triangles.iter().flatten().copied().collect();

@@ -548,10 +548,11 @@ impl Controller {
 
     /// Reports a step failure found outside the controller, in a measured world (a sole that
     /// landed off its plan, a supporting sole sliding on the ground), during this tick: it is
-    /// counted and answered as the controller's own are ([`Event::StepFailed`] in this tick's
-    /// state, a recovery once the plan under way is walked).
+    /// counted and reported ([`Event::StepFailed`] in this tick's state) but asks for no
+    /// recovery. A recovery is planned in the controller's own frame, where the step did not
+    /// fail, and cannot put a slid foot back: on TALOS in `find-hidden-object` (Rapier) one
+    /// after each measured miss made it fall at 177 s where it otherwise walks the scenario.
     pub fn report_step_failure(&mut self, failure: StepFailure) {
-        self.stepper.request_recovery();
         self.state.failures += 1;
         self.state.events.push(Event::StepFailed(failure));
     }

@@ -15,7 +15,11 @@
 //!   leg length (hrp2c: 5.6 cm of 0.705 m), the soles shifted under the CoM, solved by Newton
 //!   steps on the legs' Jacobians;
 //! - **stepping**: the paper's HRP-2 values scaled by leg length (lengths along the walk) and
-//!   hip width (lateral ones); the step yaw by the hip yaw range ([`crate::fit`]).
+//!   hip width (lateral ones); the step yaw by the hip yaw range ([`crate::fit`]); the knee
+//!   model measured: `knee_forward` how far the knee joint is ahead of the sole centre in
+//!   half-sitting, `knee_radius` how far thigh and shin reach towards the other leg from the
+//!   knee joint within a tenth of the leg length of it (collision geometry, legs straight)
+//!   plus 5 mm (hrp2c: 0.121 m and 0.06 m; the defaults are 0.12 and 0.06).
 //!
 //! Collision meshes are read (their vertices are the geometry); a body whose meshes cannot be
 //! found is placed from its link frames and inertia, and the guess says so.
@@ -135,6 +139,11 @@ fn shape_points(g: &urdf_rs::Geometry) -> Option<Vec<Point3<f64>>> {
         }
         G::Mesh { .. } => None,
     }
+}
+
+/// Height of a leg's hip (its first joint) in `data`.
+fn hip_z_of(data: &Data, joints: &[usize]) -> f64 {
+    data.body_pose(joints[0] + 1).translation.z
 }
 
 fn fmt3(v: &Vector3<f64>) -> String {
@@ -337,7 +346,25 @@ pub fn guess(
         knees.push(knee);
         leg_joints.push(joints);
     }
-
+    // Knee radius: how far thigh and shin reach towards the other leg from the knee joint,
+    // near it (within a tenth of the leg's length above or below, legs straight), plus 5 mm;
+    // hrp2c's 0.11 m thigh gives its 0.06 m.
+    let knee_at = |k: usize| data.body_pose(knees[k] + 1).translation.vector;
+    let mid_y = (knee_at(0).y + knee_at(1).y) / 2.0;
+    let band = 0.1 * (hip_z_of(&data, &leg_joints[0]) - soles[0].2.z);
+    let knee_width = (0..2)
+        .filter_map(|k| {
+            let at = knee_at(k);
+            let inwards = (mid_y - at.y).signum();
+            [model.joints()[knees[k]].parent, knees[k] + 1]
+                .iter()
+                .flat_map(|&b| geo[b].points.iter())
+                .filter(|p| (p.z - at.z).abs() <= band)
+                .map(|p| (p.y - at.y) * inwards)
+                .fold(None, |m: Option<f64>, w| Some(m.map_or(w, |m| m.max(w))))
+        })
+        .fold(None, |m: Option<f64>, w| Some(m.map_or(w, |m| m.max(w))))
+        .filter(|w| *w > 0.0);
     // Leg geometry and the stepping scale.
     let hip = |k: usize| data.body_pose(leg_joints[k][0] + 1).translation.vector;
     let hip_width = (hip(0) - hip(1)).xy().norm();
@@ -395,6 +422,16 @@ pub fn guess(
             com_err.norm()
         ));
     }
+
+    // Knee point: how far ahead of its sole centre the knee joint is in half-sitting.
+    let knee_ahead = (0..2)
+        .map(|k| {
+            let sole = data.body_pose(soles[k].1) * sole_frames[k].1;
+            let knee = data.body_pose(knees[k] + 1).translation.vector;
+            (sole.rotation.inverse() * (knee - sole.translation.vector)).x
+        })
+        .sum::<f64>()
+        / 2.0;
 
     // The text.
     writeln!(out, "# Robot config guessed by `headsteer robot init` from {urdf_name}.").ok();
@@ -487,8 +524,25 @@ pub fn guess(
     writeln!(out, "turn_width = {}", r((0.24 * s_lat).max(min_apart + 0.05))).ok();
     writeln!(out, "side_step = {}", r(0.12 * s_lat)).ok();
     writeln!(out, "max_reach = {}", r(0.32 * s_len)).ok();
-    writeln!(out, "knee_forward = {}", r(0.12 * s_len)).ok();
-    writeln!(out, "knee_radius = {}", r(0.06 * s_len)).ok();
+    writeln!(
+        out,
+        "knee_forward = {}                # the knee joint ahead of the sole, half-sitting",
+        r(knee_ahead)
+    )
+    .ok();
+    match knee_width {
+        Some(w) => writeln!(
+            out,
+            "knee_radius = {}                 # thigh and shin inwards of the knee + 5 mm",
+            r(w + 0.005)
+        ),
+        None => writeln!(
+            out,
+            "knee_radius = {}                 # no knee geometry: HRP-2's, scaled",
+            r(0.06 * s_len)
+        ),
+    }
+    .ok();
     let hip_yaw = leg_joints
         .iter()
         .map(|js| crate::fit::hip_yaw_range_of(&model, &data, js, &[]))

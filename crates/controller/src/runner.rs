@@ -148,7 +148,7 @@ impl<P: Plant> Runner<P> {
     /// The step failures a measured world shows (the pass marks' tolerances): a sole landed
     /// more than 2 cm off its plan relative to the support sole, a supporting sole
     /// moving more than 5 mm in a tick (reported once while it slides). Each is reported to
-    /// the controller, which counts it and recovers.
+    /// the controller, which counts it ([`Controller::report_step_failure`]).
     fn check_measured(&mut self) {
         let Some(o) = self.plant.observation() else { return };
         let soles = Feet { left: o.soles[0], right: o.soles[1] };

@@ -818,7 +818,7 @@ fn a_failure_while_steering_stops_straightens_and_recovers() {
     assert_eq!(out.events, vec![StepperEvent::Triggered(Trigger::Failure)]);
     assert!(!s.recovery_requested(), "taken");
     inp.head_stopped = true;
-    let (k, plan) = run_to_plan(&mut s, inp.clone(), 2);
+    let (k, plan) = run_to_plan(&mut s, inp, 2);
     // The usual stop (0.25 s) and straightening (1 s) first.
     let p = StepperParams::default();
     assert!(k as f64 * DT + 1e-9 >= DT + p.stop_time + p.straighten_time, "{k}");
@@ -835,7 +835,7 @@ fn a_failure_during_a_step_recovers_after_it_not_instead_of_it() {
     inp.head_ground = Vector2::new(0.07, 0.0);
     inp.head_motion = Vector2::new(1.0, 0.0);
     inp.head_stopped = true;
-    let (k, plan) = run_to_plan(&mut s, inp.clone(), 0);
+    let (k, plan) = run_to_plan(&mut s, inp, 0);
     assert_eq!(s.phase(), Phase::Stepping);
     let after = apply(&feet, &plan);
     // The step is under way when its landing is found off target.
@@ -860,7 +860,7 @@ fn a_failure_during_a_step_recovers_after_it_not_instead_of_it() {
         ]
     );
     assert_eq!(out.phase, Phase::Stopping);
-    let (_, recovery) = run_to_plan(&mut s, inp.clone(), k + 4);
+    let (_, recovery) = run_to_plan(&mut s, inp, k + 4);
     assert_eq!(s.phase(), Phase::Recovering);
     assert_recovery_stance(&apply(&after, &recovery), after.center(), 0.0);
 }
