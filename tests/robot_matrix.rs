@@ -156,3 +156,46 @@ fn every_robot_survives_random_steering_in_rapier() {
         }
     }
 }
+
+/// The session of the humanoid sweep where a measured CoP was metres off the feet: TALOS,
+/// seed 4, safe radius 0.09 m, αx 0.14 m, αy 0.1789 m, β 0, the knee model guessed before it
+/// was measured. On one tick a solver contact's anchors of the right foot's mesh hull put its
+/// CoP at (3.2, 3.2) m, 4.5 m outside the support polygon; the world now takes such a
+/// contact's tracked point on the foot. Every foot CoP lies on its sole's foot, every margin
+/// within a few centimetres of the polygon.
+#[test]
+fn talos_cop_stays_under_its_feet_in_the_session_that_found_the_stray_contact() {
+    let mut config = guessed(robot_data::TALOS);
+    let p = &mut config.stepping;
+    (p.safe_radius, p.alpha_x, p.alpha_y, p.beta_x, p.beta_y) = (0.09, 0.14, 0.1789, 0.0, 0.0);
+    (p.knee_forward, p.knee_radius) = (0.1383, 0.0691);
+    let (seed, duration) = (4, 30.0);
+    let dt = config.controller.dt;
+    let shoves = soak::robot_pushes(seed, duration, &config.robot);
+    let settings = SimulationSettings::for_config(&config).unwrap();
+    let mut sim =
+        Simulation::new(config, settings, &headsteer::sim_rapier::Scene::empty()).unwrap();
+    let user = controller::random::RandomUser::new(seed, duration, sim.state());
+    let mut worst = f64::INFINITY;
+    for k in 1..=(duration / dt) as usize {
+        let t = (k - 1) as f64 * dt;
+        let force = shoves
+            .iter()
+            .find(|p| t >= p.start - 1e-9 && t < p.start + p.duration - 1e-9)
+            .map_or(nalgebra::Vector3::zeros(), |p| p.force);
+        sim.world_mut().set_base_force(&force).unwrap();
+        let command = user.command(k as f64 * dt, sim.state());
+        let o = sim.tick(&command).unwrap();
+        for (f, cop) in o.cop_feet.iter().enumerate() {
+            if let Some(c) = cop {
+                let d = (c - o.soles[f].position.xy()).norm();
+                assert!(d < 0.2, "t = {:.3} s: foot {f}'s CoP {d:.3} m from its sole", o.time);
+            }
+        }
+        if o.cop_margin.is_finite() {
+            worst = worst.min(o.cop_margin);
+        }
+        assert!(o.fall.is_none(), "fell at {:.3} s", o.time);
+    }
+    assert!(worst > -0.05, "worst CoP margin {worst} m");
+}

@@ -292,3 +292,11 @@ def test_a_urdf_robot_sweeps_with_its_guessed_config():
     design.robots = [str(urdf.with_name("missing.urdf"))]
     with pytest.raises(ValueError, match="neither"):
         sweep.validate(design)
+
+
+def test_a_robot_given_by_its_file_is_labelled_by_its_stem():
+    from headsteer.sweep_report import robot_label
+
+    assert robot_label("/x/robots/talos_reduced.urdf") == "talos_reduced"
+    assert robot_label("models/g1.toml") == "g1"
+    assert robot_label("hrp2c") == "hrp2c"

@@ -521,6 +521,12 @@ pub fn guess(
     writeln!(out, "alpha_y = {}", r((0.20 * s_lat).max(min_apart + 0.01))).ok();
     writeln!(out, "beta_x = 0.05\nbeta_y = 0.05").ok();
     writeln!(out, "recovery_feet_distance = {}", r((0.20 * s_lat).max(min_apart + 0.01))).ok();
+    let knee_radius = knee_width.map(|w| r(w + 0.005));
+    let hip_yaw = leg_joints
+        .iter()
+        .map(|js| crate::fit::hip_yaw_range_of(&model, &data, js, &[]))
+        .fold(f64::INFINITY, f64::min);
+    let step_yaw = 40f64.min((2.0 * hip_yaw).to_degrees() - 2.0).max(5.0);
     writeln!(out, "turn_width = {}", r((0.24 * s_lat).max(min_apart + 0.05))).ok();
     writeln!(out, "side_step = {}", r(0.12 * s_lat)).ok();
     writeln!(out, "max_reach = {}", r(0.32 * s_len)).ok();
@@ -530,24 +536,13 @@ pub fn guess(
         r(knee_ahead)
     )
     .ok();
-    match knee_width {
-        Some(w) => writeln!(
-            out,
-            "knee_radius = {}                 # thigh and shin inwards of the knee + 5 mm",
-            r(w + 0.005)
-        ),
-        None => writeln!(
-            out,
-            "knee_radius = {}                 # no knee geometry: HRP-2's, scaled",
-            r(0.06 * s_len)
-        ),
-    }
-    .ok();
-    let hip_yaw = leg_joints
-        .iter()
-        .map(|js| crate::fit::hip_yaw_range_of(&model, &data, js, &[]))
-        .fold(f64::INFINITY, f64::min);
-    let step_yaw = 40f64.min((2.0 * hip_yaw).to_degrees() - 2.0).max(5.0);
+    let why = if knee_radius.is_some() {
+        "thigh and shin inwards of the knee + 5 mm"
+    } else {
+        "no knee geometry: HRP-2's, scaled"
+    };
+    let knee_radius = knee_radius.unwrap_or(r(0.06 * s_len));
+    writeln!(out, "knee_radius = {knee_radius}                 # {why}").ok();
     writeln!(out, "max_step_yaw_deg = {:.1}             # ≤ 2 × the hip yaw range", step_yaw).ok();
     writeln!(out, "yaw_limit_deg = {:.1}", step_yaw.min(40.0)).ok();
     writeln!(out, "\n[controller]").ok();

@@ -868,7 +868,16 @@ impl World {
                     let f = to_na(if ground_first { -on1 } else { on1 }) / dt;
                     let (p1, p2) =
                         manifold.data.solver_contact_world_points(sc, &self.physics.bodies);
-                    let on_ground = to_na(if ground_first { p1 } else { p2 });
+                    let mut on_ground = to_na(if ground_first { p1 } else { p2 });
+                    // On rare ticks a solver contact's anchors are far off its tracked point
+                    // (seen on TALOS's mesh-hull feet: a foot's CoP 4.5 m away); then the
+                    // point on the foot's collider is the contact.
+                    let foot_collider = &self.physics.colliders[other];
+                    let local = if ground_first { pt.local_p2 } else { pt.local_p1 };
+                    let tracked = to_na(foot_collider.position() * local);
+                    if (on_ground - tracked).norm() > 0.01 {
+                        on_ground = tracked;
+                    }
                     let fn_ = f64::from(d.impulse) / dt;
                     force[foot] += f;
                     normal[foot] += fn_;

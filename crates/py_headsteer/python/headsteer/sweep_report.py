@@ -144,6 +144,12 @@ def _style() -> None:
                          "savefig.dpi": 150, "figure.dpi": 100})
 
 
+def robot_label(robot: str) -> str:
+    """A robot's short name for titles and file names: a built-in name as it is, a URDF or
+    TOML path by its file stem (``.../talos_reduced.urdf`` → ``talos_reduced``)."""
+    return Path(robot).stem if robot.endswith((".urdf", ".toml")) else robot
+
+
 def _heatmaps(robot: str, params: list[str], cs: list[dict[str, Any]], out: Path) -> list[str]:
     import matplotlib.pyplot as plt
 
@@ -277,10 +283,11 @@ def report(results: str | os.PathLike, out: str | os.PathLike) -> str:
         rc = [c for c in cs if c["robot"] == robot]
         front = pareto(rc)
         paper, exact = _paper_cell(params, rc)
-        heat = _heatmaps(robot, params, rc, out)
-        par = _pareto_plot(robot, rc, paper, out)
+        label = robot_label(robot)
+        heat = _heatmaps(label, params, rc, out)
+        par = _pareto_plot(label, rc, paper, out)
         margin_front = _margin_front(rc)
-        lines += [f"## {robot}", ""]
+        lines += [f"## {label}", ""] + ([f"`{robot}`", ""] if label != robot else [])
         best = min(rc, key=lambda c: (c["fall_rate"], -c["responsiveness"]))
         falls = sum(c["falls"] for c in rc)
         lines += [f"{sum(c['sessions'] for c in rc)} sessions, {falls} falls "
