@@ -2,7 +2,11 @@
 //! scenarios' goals, on any robot. It reads the robot's state every tick (the waist's and the
 //! head's yaw, how far the waist walked, the CoM height, and in a measured world whether the
 //! head camera sees the object) and pushes the 6D mouse's axes until the goal is met, then
-//! lets go and waits for the robot to settle. Deterministic: it reads no clock.
+//! lets go and waits for the robot to settle. In a measured world it watches the measured
+//! robot, as a person does: the waist is the measured base, and the head's yaw is the
+//! measured base's plus the head's yaw relative to the waist (the joints follow their
+//! commands; the feet may slip in yaw, and the person turns on until the robot, not the plan,
+//! faces the goal). Deterministic: it reads no clock.
 //!
 //! - `turn-on-spot`: yaw the head left, slowing down (proportional to what is left) as it
 //!   nears a full turn, until the head faces where it started; then wait for the last steps.
@@ -120,7 +124,11 @@ impl Operator {
         let t = s.time;
         let base = tick.observation.map_or(s.base, |o| o.base);
         let com_z = tick.observation.map_or(s.com.z, |o| o.com.z);
-        let head_yaw = yaw(&s.head);
+        // Measured: the base as measured, the neck and torso as commanded.
+        let head_yaw = match tick.observation {
+            Some(o) => yaw(&o.base) + wrap_angle(yaw(&s.head) - yaw(&s.base)),
+            None => yaw(&s.head),
+        };
         if !self.started {
             self.started = true;
             self.start_xy = base.translation.vector.xy();
