@@ -165,8 +165,9 @@ def _heatmaps(robot: str, params: list[str], cs: list[dict[str, Any]], out: Path
         for ax, (what, label, cmap, vmin, vmax) in zip(axes, [
             ("fall_rate", "fall rate", "Reds", 0.0, None),
             ("responsiveness", "responsiveness", "Blues", None, None),
-            ("cop_margin_mean_m", "mean min CoP margin, m", "Greens", None, None),
+            ("cop_margin_mean_m", "mean min CoP margin, mm", "Greens", None, None),
         ]):
+            unit = 1e3 if what == "cop_margin_mean_m" else 1.0
             grid = np.full((len(ys), len(xs)), np.nan)
             for j, y in enumerate(ys):
                 for i, x in enumerate(xs):
@@ -175,7 +176,7 @@ def _heatmaps(robot: str, params: list[str], cs: list[dict[str, Any]], out: Path
                     if sel:
                         # Weighted by sessions: the mean over the other parameters' cells.
                         w = sum(c["sessions"] for c in sel)
-                        grid[j, i] = sum(c[what] * c["sessions"] for c in sel) / w
+                        grid[j, i] = unit * sum(c[what] * c["sessions"] for c in sel) / w
             finite = grid[np.isfinite(grid)]
             if what == "fall_rate":
                 # All zero is an answer, not an empty scale.
@@ -188,7 +189,8 @@ def _heatmaps(robot: str, params: list[str], cs: list[dict[str, Any]], out: Path
                     v = grid[j, i]
                     if np.isfinite(v):
                         dark = hi > lo and (v - lo) / (hi - lo) > 0.6
-                        ax.text(i, j, f"{v:.3f}", ha="center", va="center", fontsize=7,
+                        text = f"{v:.1f}" if unit != 1.0 else f"{v:.3f}"
+                        ax.text(i, j, text, ha="center", va="center", fontsize=7,
                                 color="w" if dark else "k")
             ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs])
             ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
@@ -200,8 +202,9 @@ def _heatmaps(robot: str, params: list[str], cs: list[dict[str, Any]], out: Path
                 ax.plot(np.interp(pa, xs, range(len(xs))), np.interp(pb, ys, range(len(ys))),
                         marker="s", markersize=30, markerfacecolor="none",
                         markeredgecolor="k", markeredgewidth=1.2, linestyle="none")
-            ax.set_title(f"{robot}: {label} (frame: paper)", fontsize=9)
+            ax.set_title(f"{label} (frame: paper)", fontsize=9)
             fig.colorbar(im, ax=ax, shrink=0.85)
+        fig.suptitle(robot, fontsize=10)
         name = f"{robot}_heat_{a}_{b}.png".replace("/", "_")
         fig.savefig(out / name)
         plt.close(fig)
