@@ -232,7 +232,9 @@ class SimulationError(HeadsteerError):
 
 class TickEvent(TypedDict):
     """One typed event of the controller: ``kind`` is e.g. ``"touchdown"``, ``"step_planned"``,
-    ``"step_rejected"``, ``"no_safe_step"``, ``"command_refused"``, ``"failed"``."""
+    ``"step_rejected"``, ``"no_safe_step"``, ``"command_refused"``, ``"failed"``,
+    ``"step_failed"`` (a landing off its footstep, a sliding support sole, the planned ZMP
+    outside the polygon; counted in ``failures``)."""
 
     kind: str
     message: str  # one line for a person
