@@ -1,6 +1,8 @@
 //! MCAP run logs: structure, Foxglove schemas, contents checked against the controller and
 //! forward kinematics, and byte-identical files for identical runs.
 
+mod log_support;
+
 use std::collections::BTreeMap;
 use std::io::Cursor;
 
@@ -9,6 +11,7 @@ use headsteer::{
     Command, Config, Controller, Kinematic, LogSettings, Logger, Observation, RunInfo, Runner,
     State, Tick,
 };
+use log_support::messages;
 use serde_json::Value;
 
 /// Yaw to the left at full deflection (the robot steps after about two seconds), with a
@@ -36,15 +39,6 @@ fn record(commands: &[Command], settings: LogSettings) -> (Vec<u8>, Vec<State>, 
         states.push(runner.state().clone());
     }
     (logger.finish().unwrap().into_inner(), states, runner.into_parts().0)
-}
-
-fn messages(bytes: &[u8], topic: &str) -> Vec<(u64, Value)> {
-    mcap::MessageStream::new(bytes)
-        .unwrap()
-        .map(|m| m.unwrap())
-        .filter(|m| m.channel.topic == topic)
-        .map(|m| (m.log_time, serde_json::from_slice(&m.data).unwrap()))
-        .collect()
 }
 
 const TICKS: usize = 1000;

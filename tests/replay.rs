@@ -1,6 +1,8 @@
 //! Replay: a recorded run (kinematic or Rapier world) replays bit for bit; a tampered log is
 //! caught at the tampered tick; bad files give one line and a non-zero exit, never a panic.
 
+mod log_support;
+
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -10,6 +12,7 @@ use std::sync::{Arc, OnceLock};
 use headsteer::log::{LogError, LogFile, topics};
 use headsteer::replay::{ReplayError, replay_file};
 use headsteer::{Config, LogSettings, Scenario, World, run_scenario};
+use log_support::messages;
 use serde_json::{Value, json};
 
 fn headsteer(args: &[&str]) -> Output {
@@ -490,8 +493,8 @@ fn a_run_with_the_head_camera_logs_decodable_images_and_replays() {
     let a = std::fs::read(&paths[0]).unwrap();
     let b = std::fs::read(&paths[1]).unwrap();
     assert!(a == b, "two camera runs differ");
-    let images = messages_of(&a, topics::CAMERA_IMAGE);
-    let calibrations = messages_of(&a, topics::CAMERA_CALIBRATION);
+    let images = messages(&a, topics::CAMERA_IMAGE);
+    let calibrations = messages(&a, topics::CAMERA_CALIBRATION);
     // At tick 0 and every 20 ticks (10 Hz of sim time) of 200.
     assert_eq!(images.len(), 11);
     assert_eq!(calibrations.len(), 11);
@@ -517,20 +520,11 @@ fn a_run_with_the_head_camera_logs_decodable_images_and_replays() {
         assert_eq!(cal["frame_id"], "head_camera_optical");
     }
     // The optical frame is in /tf (from the URDF: z forward, y down of head_camera).
-    let tf = messages_of(&a, topics::TF);
+    let tf = messages(&a, topics::TF);
     let (_, first) = &tf[0];
     let frames = first["transforms"].as_array().unwrap();
     assert!(frames.iter().any(|f| f["child_frame_id"] == "head_camera_optical"));
     // And replay accepts the log (it ignores the camera channels).
     let report = replay_file(&paths[0]).unwrap();
     assert_eq!(report.ticks, 200);
-}
-
-fn messages_of(bytes: &[u8], topic: &str) -> Vec<(u64, Value)> {
-    mcap::MessageStream::new(bytes)
-        .unwrap()
-        .map(|m| m.unwrap())
-        .filter(|m| m.channel.topic == topic)
-        .map(|m| (m.log_time, serde_json::from_slice(&m.data).unwrap()))
-        .collect()
 }

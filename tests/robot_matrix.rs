@@ -179,11 +179,7 @@ fn talos_cop_stays_under_its_feet_in_the_session_that_found_the_stray_contact() 
     let mut worst = f64::INFINITY;
     for k in 1..=(duration / dt) as usize {
         let t = (k - 1) as f64 * dt;
-        let force = shoves
-            .iter()
-            .find(|p| t >= p.start - 1e-9 && t < p.start + p.duration - 1e-9)
-            .map_or(nalgebra::Vector3::zeros(), |p| p.force);
-        sim.world_mut().set_base_force(&force).unwrap();
+        sim.world_mut().set_base_force(&controller::random::Push::force_at(&shoves, t)).unwrap();
         let command = user.command(k as f64 * dt, sim.state());
         let o = sim.tick(&command).unwrap();
         for (f, cop) in o.cop_feet.iter().enumerate() {

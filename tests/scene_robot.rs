@@ -2,20 +2,12 @@
 //! holds every mesh visual of the URDF as its convex hull, locked to its link's `/tf` frame,
 //! and the hulls span the same box as the mesh files read on their own.
 
+mod log_support;
 #[path = "../crates/urdf_load/tests/support/robot_data.rs"]
 mod robot_data;
 
 use headsteer::{Config, Scenario, World, run_scenario};
-use serde_json::Value;
-
-fn messages(bytes: &[u8], topic: &str) -> Vec<(u64, Value)> {
-    mcap::MessageStream::new(bytes)
-        .unwrap()
-        .map(|m| m.unwrap())
-        .filter(|m| m.channel.topic == topic)
-        .map(|m| (m.log_time, serde_json::from_slice(&m.data).unwrap()))
-        .collect()
-}
+use log_support::messages;
 
 /// A 0.1 s run standing still, logged; the file's bytes.
 fn logged(config: Config, name: &str) -> Vec<u8> {

@@ -575,8 +575,7 @@ impl Controller {
                 });
             }
         }
-        for (k, foot) in [zmp_preview::Foot::Left, zmp_preview::Foot::Right].into_iter().enumerate()
-        {
+        for (k, foot) in zmp_preview::Foot::ALL.into_iter().enumerate() {
             let supporting = match st.support {
                 SupportPhase::DoubleSupport => true,
                 SupportPhase::SingleSupport { support } => support == foot,

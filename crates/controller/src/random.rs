@@ -202,6 +202,17 @@ pub struct Push {
     pub force: nalgebra::Vector3<f64>,
 }
 
+impl Push {
+    /// The force of the shove among `pushes` that acts at time `t` (s; half-open
+    /// `[start, start + duration)`, to 1 ns), zero when none does.
+    pub fn force_at(pushes: &[Push], t: f64) -> nalgebra::Vector3<f64> {
+        pushes
+            .iter()
+            .find(|p| t >= p.start - 1e-9 && t < p.start + p.duration - 1e-9)
+            .map_or(nalgebra::Vector3::zeros(), |p| p.force)
+    }
+}
+
 /// Largest shove of a session, N (held 0.1–0.3 s: up to 15 N·s, a 0.26 m/s change of the
 /// 58 kg robot's velocity if nothing held it).
 pub const MAX_PUSH: f64 = 50.0;

@@ -361,9 +361,9 @@ pub fn guess(
                 .flat_map(|&b| geo[b].points.iter())
                 .filter(|p| (p.z - at.z).abs() <= band)
                 .map(|p| (p.y - at.y) * inwards)
-                .fold(None, |m: Option<f64>, w| Some(m.map_or(w, |m| m.max(w))))
+                .reduce(f64::max)
         })
-        .fold(None, |m: Option<f64>, w| Some(m.map_or(w, |m| m.max(w))))
+        .reduce(f64::max)
         .filter(|w| *w > 0.0);
     // Leg geometry and the stepping scale.
     let hip = |k: usize| data.body_pose(leg_joints[k][0] + 1).translation.vector;

@@ -360,11 +360,7 @@ pub fn run_session_record(
             for k in 1..=ticks {
                 // The force acts during the physics of this tick, as in the soak.
                 let t = (k - 1) as f64 * dt;
-                let force = shoves
-                    .iter()
-                    .find(|p| t >= p.start - 1e-9 && t < p.start + p.duration - 1e-9)
-                    .map_or(Vector3::zeros(), |p| p.force);
-                sim.world_mut().set_base_force(&force)?;
+                sim.world_mut().set_base_force(&controller::random::Push::force_at(&shoves, t))?;
                 let command = user.command(k as f64 * dt, sim.state());
                 sim.tick(&command)?;
                 meter.observe(&sim.runner().view(), &config)?;

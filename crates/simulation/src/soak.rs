@@ -104,11 +104,7 @@ pub fn run_session(
     for k in 1..=ticks {
         // The force acts during the physics of this tick, from (k − 1)·dt to k·dt.
         let t = (k - 1) as f64 * dt;
-        let force = pushes
-            .iter()
-            .find(|p| t >= p.start - 1e-9 && t < p.start + p.duration - 1e-9)
-            .map_or(nalgebra::Vector3::zeros(), |p| p.force);
-        sim.world_mut().set_base_force(&force)?;
+        sim.world_mut().set_base_force(&controller::random::Push::force_at(&pushes, t))?;
         let command = user.command(k as f64 * dt, sim.state());
         let o = sim.tick(&command)?;
         report.airborne_ticks += usize::from(!o.contact[0] && !o.contact[1]);
