@@ -4,7 +4,8 @@
 //! soak in Rapier. What every robot must do: no fall, the scenario done (turned, walked, looked:
 //! the pass marks of each scenario), in Rapier the object seen and the measured CoP inside the
 //! support polygon at every tick. The numbers are printed for the README's table; the marks a
-//! robot does not meet yet are listed in the README and checked here as they stand.
+//! robot does not meet yet are listed in the README and checked here as they stand: hrp2c
+//! and TALOS meet every pass mark in both worlds; G1 does not yet (README, issue 16).
 
 #[path = "../crates/urdf_load/tests/support/robot_data.rs"]
 mod robot_data;
@@ -29,6 +30,9 @@ fn robots() -> Vec<(&'static str, Config)> {
         ("G1", guessed(robot_data::G1)),
     ]
 }
+
+/// The robots that meet every pass mark of every scenario, in both worlds.
+const PASSING: [&str; 2] = ["hrp2c", "TALOS"];
 
 const SCENARIOS: [&str; 3] = ["turn-on-spot", "find-hidden-object", "look-under-table"];
 const MAX_TIME: f64 = headsteer::OPERATOR_MAX_TIME;
@@ -105,7 +109,7 @@ fn every_robot_plays_the_scenarios_in_the_kinematic_world() {
             let s = kinematic(&config, scenario);
             println!("{}", line(robot, &s));
             common(robot, &s);
-            if robot == "hrp2c" {
+            if PASSING.contains(&robot) {
                 assert!(s.passed, "{}", line(robot, &s));
             }
         }
@@ -131,7 +135,7 @@ fn every_robot_plays_the_scenarios_in_the_rapier_world() {
     }
     for (robot, s) in results.iter().flatten() {
         common(robot, s);
-        if robot == "hrp2c" {
+        if PASSING.contains(&robot.as_str()) {
             assert!(s.passed, "{}", line(robot, s));
         }
     }
@@ -162,7 +166,8 @@ fn every_robot_survives_random_steering_in_rapier() {
 /// was measured. On one tick a solver contact's anchors of the right foot's mesh hull put its
 /// CoP at (3.2, 3.2) m, 4.5 m outside the support polygon; the world now takes such a
 /// contact's tracked point on the foot. Every foot CoP lies on its sole's foot, every margin
-/// within a few centimetres of the polygon.
+/// within a few centimetres of the polygon. Run with the mesh feet alone (`flat_soles` off),
+/// as then: the sole plates change the contacts.
 #[test]
 fn talos_cop_stays_under_its_feet_in_the_session_that_found_the_stray_contact() {
     let mut config = guessed(robot_data::TALOS);
@@ -172,7 +177,9 @@ fn talos_cop_stays_under_its_feet_in_the_session_that_found_the_stray_contact() 
     let (seed, duration) = (4, 30.0);
     let dt = config.controller.dt;
     let shoves = soak::robot_pushes(seed, duration, &config.robot);
-    let settings = SimulationSettings::for_config(&config).unwrap();
+    let mut settings = SimulationSettings::for_config(&config).unwrap();
+    // The feet as they were then: the mesh hulls alone, without the sole plates.
+    settings.world.flat_soles = false;
     let mut sim =
         Simulation::new(config, settings, &headsteer::sim_rapier::Scene::empty()).unwrap();
     let user = controller::random::RandomUser::new(seed, duration, sim.state());

@@ -73,7 +73,7 @@ pub use measurement::{Fall, FallReason, FootContact, Measurement};
 pub use mesh_shape::{ConvexPart, mesh_hull};
 pub use robot::CollisionShape;
 pub use scene::{Prop, PropKind, Scene, SceneBuilder, SceneScale};
-pub use settings::{GainRule, Gains, SimSettings, SimSettingsBuilder};
+pub use settings::{GainRule, Gains, SimSettings, SimSettingsBuilder, Sole};
 /// What loading reports about a URDF: inertias repaired ([`World::inertia_repairs`]), mimic
 /// joints locked ([`World::locked_mimic_joints`]).
 pub use urdf_load::{InertiaIssue, LockedMimic};

@@ -476,7 +476,36 @@ fn joint_motion(jd: &JointDesc, q: f64) -> Isometry3<f64> {
     }
 }
 
+/// Thickness of a sole plate ([`SimSettings::flat_soles`]), m: inside the foot, above the
+/// sole plane.
+const SOLE_PLATE_THICKNESS: f64 = 0.01;
+
 impl RobotDesc {
+    /// Gives each foot whose body carries a mesh collision a flat plate of its sole rectangle
+    /// ([`SimSettings::flat_soles`]), a box on the sole's link after the URDF's shapes.
+    pub fn add_sole_plates(&mut self, soles: &[crate::Sole; 2]) -> Result<(), SimError> {
+        for sole in soles {
+            let link = self
+                .link_names
+                .iter()
+                .position(|l| *l == sole.link)
+                .ok_or_else(|| SimError::UnknownLink(sole.link.clone()))?;
+            let body = self.link_body[link];
+            let mesh_foot = self
+                .shapes
+                .iter()
+                .any(|s| self.link_body[s.link] == body && matches!(s.kind, ShapeKind::Mesh(..)));
+            if !mesh_foot {
+                continue;
+            }
+            let h = SOLE_PLATE_THICKNESS / 2.0;
+            let half = Vector3::new(sole.length / 2.0, sole.width / 2.0, h);
+            let pose = self.link_in_body[link] * sole.pose * Isometry3::translation(0.0, 0.0, h);
+            self.shapes.push(ShapeDesc { link, kind: ShapeKind::Cuboid(half), pose });
+        }
+        Ok(())
+    }
+
     /// Every collision shape, in the URDF's order of links and collisions.
     pub fn collision_shapes(&self) -> Vec<CollisionShape> {
         self.shapes

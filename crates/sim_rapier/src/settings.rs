@@ -21,6 +21,21 @@ impl Gains {
     }
 }
 
+/// A foot's sole: the flat rectangle it stands on, from the robot config (`[frames]`'s sole
+/// frame and `[feet]`'s size).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sole {
+    /// The URDF link the sole frame is on.
+    pub link: String,
+    /// The sole frame in the link's frame: origin at the rectangle's centre on the sole
+    /// plane, x forward (length), z out of the foot (up when standing).
+    pub pose: nalgebra::Isometry3<f64>,
+    /// Length along the sole's x, m.
+    pub length: f64,
+    /// Width along the sole's y, m.
+    pub width: f64,
+}
+
 /// Gains for every joint whose name starts with `prefix`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GainRule {
@@ -92,6 +107,16 @@ pub struct SimSettings {
     /// light limb on its own is much cheaper. Revolute or continuous joints only; names the
     /// URDF does not have are skipped (like gain rules that match nothing).
     pub split_joints: Vec<String>,
+    /// The soles, left then right ([`SimSettings::flat_soles`]); `None`: not known (the
+    /// built-in robot's settings, a world built without a robot config).
+    pub soles: Option<[Sole; 2]>,
+    /// A foot whose collision geometry includes a mesh also gets a flat plate of its sole
+    /// rectangle (1 cm thick, its underside on the sole plane), so it stands on the sole the
+    /// controller plans with. A mesh's underside is rarely flat: TALOS's foot hull rises
+    /// 0.5–2 mm towards its edges, so the foot rocks on a patch a few cm across, and its CoP
+    /// jumps between vertices. Feet of primitives (boxes, spheres) are taken as modelled.
+    /// Needs [`SimSettings::soles`]; TOML `flat_soles`, default `true`.
+    pub flat_soles: bool,
     /// Rapier's `num_internal_pgs_iterations`: constraint-solver iterations per sub-step.
     pub pgs_iterations: usize,
     /// A joint's limit constraint is handed to Rapier only while the joint is within this
@@ -135,6 +160,8 @@ impl Default for SimSettings {
             feet: ["LLEG_LINK5".into(), "RLEG_LINK5".into()],
             contact_force_threshold: 5.0,
             split_joints: vec!["RARM_JOINT0".into(), "LARM_JOINT0".into()],
+            soles: None,
+            flat_soles: true,
             pgs_iterations: 8,
             limit_margin: 0.1,
             package_path: Vec::new(),
@@ -234,6 +261,19 @@ impl SimSettings {
         if self.feet[0] == self.feet[1] {
             return bad(format!("the two feet are the same link '{}'", self.feet[0]));
         }
+        for sole in self.soles.iter().flatten() {
+            let t = sole.pose.translation.vector;
+            let r = sole.pose.rotation.coords;
+            let finite = t.iter().chain(r.iter()).all(|v| v.is_finite());
+            if !(finite && sole.length.is_finite() && sole.length > 0.0)
+                || !(sole.width.is_finite() && sole.width > 0.0)
+            {
+                return bad(format!(
+                    "sole on '{}': pose must be finite, length {} and width {} positive",
+                    sole.link, sole.length, sole.width
+                ));
+            }
+        }
         if let Some(d) = &self.derived_gains
             && !d.is_valid()
         {
@@ -247,7 +287,7 @@ impl SimSettings {
     /// `contact_frequency`, `contact_damping_ratio`, `fall_base_height`, `fall_tilt_deg`,
     /// `left_foot`, `right_foot`, `contact_force_threshold`, `default_gains = { k, d }`,
     /// `gains = [{ prefix, k, d }, ..]` (which replaces the default rules), `split_joints`,
-    /// `pgs_iterations`, `limit_margin` and `derived_gains = { frequency, max_sag_deg,
+    /// `pgs_iterations`, `limit_margin`, `flat_soles` and `derived_gains = { frequency, max_sag_deg,
     /// damping_ratio, min_stiffness }` (all optional). Other sections are ignored; unknown
     /// keys in `[simulation]` are errors.
     pub fn from_toml_str(text: &str) -> Result<SimSettings, SimError> {
@@ -306,6 +346,7 @@ impl SimSettings {
             split_joints: Option<Vec<String>>,
             pgs_iterations: Option<usize>,
             limit_margin: Option<f64>,
+            flat_soles: Option<bool>,
             derived_gains: Option<TomlDerived>,
         }
         let file: File = toml::from_str(text)
@@ -329,7 +370,8 @@ impl SimSettings {
             contact_force_threshold,
             split_joints,
             pgs_iterations,
-            limit_margin
+            limit_margin,
+            flat_soles
         );
         if let Some(v) = sec.fall_tilt_deg {
             s.fall_tilt = v.to_radians();
@@ -463,6 +505,16 @@ impl SimSettingsBuilder {
     /// always).
     pub fn limit_margin(mut self, margin: f64) -> Self {
         self.settings.limit_margin = margin;
+        self
+    }
+    /// The soles, left then right ([`SimSettings::soles`]).
+    pub fn soles(mut self, soles: [Sole; 2]) -> Self {
+        self.settings.soles = Some(soles);
+        self
+    }
+    /// Whether mesh feet get a flat plate of their sole ([`SimSettings::flat_soles`]).
+    pub fn flat_soles(mut self, on: bool) -> Self {
+        self.settings.flat_soles = on;
         self
     }
     /// Package search folders for collision meshes (replacing any given before).

@@ -216,7 +216,7 @@ impl World {
         let search = |dir: Option<&Path>| {
             urdf_load::MeshSearch::new(dir, &settings.package_path).with_ros_package_path()
         };
-        let desc = match urdf {
+        let mut desc = match urdf {
             Urdf::Text(t) => RobotDesc::from_text(t, &search(None)),
             Urdf::TextFrom(t, p) => in_file(RobotDesc::from_text(t, &search(p.parent())), p),
             Urdf::File(p) => {
@@ -261,6 +261,9 @@ impl World {
         }
         if foot_body[0] == foot_body[1] {
             return Err(SimError::Settings("both feet are on the same rigid body".into()));
+        }
+        if let (true, Some(soles)) = (settings.flat_soles, &settings.soles) {
+            desc.add_sole_plates(soles)?;
         }
 
         let mut physics = PhysicsWorld::new();

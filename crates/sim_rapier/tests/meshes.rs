@@ -444,3 +444,51 @@ fn g1_world_holds_every_collision_and_its_hulls_bound_the_meshes() {
     );
     assert_eq!(meshes, 24);
 }
+
+/// A world of `relative` with sole rectangles on `feet` (at `z` in each link, 0.2 × 0.1 m).
+fn with_soles(relative: &str, feet: [&str; 2], z: f64, flat: bool) -> Vec<CollisionShape> {
+    let (path, _) = data::urdf(relative);
+    let share = data::robots_dir().join("../..");
+    let sole = |link: &str| sim_rapier::Sole {
+        link: link.into(),
+        pose: Isometry3::translation(0.01, 0.0, z),
+        length: 0.2,
+        width: 0.1,
+    };
+    let settings = SimSettings::builder()
+        .feet(feet[0], feet[1])
+        .package_path(std::slice::from_ref(&share))
+        .soles([sole(feet[0]), sole(feet[1])])
+        .flat_soles(flat)
+        .build()
+        .unwrap();
+    let base = Isometry3::translation(0.0, 0.0, 1.5);
+    let w = World::new(Urdf::File(&path), settings, &BTreeMap::new(), &base, &Scene::empty())
+        .unwrap_or_else(|e| panic!("{e}"));
+    w.collision_shapes()
+}
+
+#[test]
+fn mesh_feet_get_a_flat_plate_of_their_sole_and_primitive_feet_do_not() {
+    // TALOS's foot: the underside of its collision mesh, read from the file here.
+    let share = data::robots_dir().join("../..");
+    let stl = share.join("example-robot-data/robots/talos_data/meshes/v2/ankle_X_collision.stl");
+    let v = stl_vertices(&std::fs::read(stl).unwrap());
+    let z = v.iter().map(|p| f64::from(p[2])).fold(f64::INFINITY, f64::min);
+    let feet = ["leg_left_6_link", "leg_right_6_link"];
+    let plain = with_soles(data::TALOS, feet, z, false);
+    let flat = with_soles(data::TALOS, feet, z, true);
+    assert_eq!(flat.len(), plain.len() + 2, "one plate a foot");
+    for (plate, link) in flat[plain.len()..].iter().zip(feet) {
+        assert_eq!((plate.kind, plate.link.as_str()), ("box", link));
+        // 1 cm thick, its underside on the sole plane, centred on the sole.
+        let underside = plate.pose_in_link * Point3::new(0.0, 0.0, -0.005);
+        assert!((underside - Point3::new(0.01, 0.0, z)).norm() < 1e-12, "{underside}");
+        assert!(plate.pose_in_link.rotation.angle() < 1e-12);
+        assert!((plate.volume - 0.2 * 0.1 * 0.01).abs() < 1e-9, "{}", plate.volume);
+    }
+    // G1's feet are four spheres each: taken as modelled.
+    let g1 = ["left_ankle_roll_link", "right_ankle_roll_link"];
+    let spheres = with_soles(data::G1, g1, -0.035, true);
+    assert!(!spheres.iter().any(|s| s.kind == "box" && g1.contains(&s.link.as_str())));
+}

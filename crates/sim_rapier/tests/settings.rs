@@ -28,11 +28,14 @@ fn a_section_overrides_and_is_checked() {
     assert_eq!(s.gains_for("A1"), Gains::new(1.0, 2.0));
     assert_eq!(s.gains_for("RLEG_JOINT0"), s.default_gains, "gains replace the default rules");
     assert_eq!(SimSettings::from_toml_str("name = 'no section'").unwrap(), SimSettings::default());
+    assert!(SimSettings::default().flat_soles);
+    assert!(!SimSettings::from_toml_str("[simulation]\nflat_soles = false\n").unwrap().flat_soles);
     for bad in [
         "[simulation]\nunknown_key = 1\n",
         "[simulation]\ndt = 'fast'\n",
         "[simulation]\ndt = -0.001\n",
         "[simulation]\ngains = [{ prefix = 'A', k = -1.0, d = 0.0 }]\n",
+        "[simulation]\nflat_soles = 'yes'\n",
         "not toml = = =",
     ] {
         assert!(matches!(SimSettings::from_toml_str(bad), Err(SimError::Settings(_))), "{bad}");
@@ -45,4 +48,22 @@ fn builder_replaces_rules_by_prefix() {
     assert_eq!(s.gains_for("RLEG_JOINT0"), Gains::new(5.0, 6.0));
     assert_eq!(s.gains_for("NEW_JOINT"), Gains::new(7.0, 8.0));
     assert_eq!(s.gain_rules.len(), SimSettings::default().gain_rules.len() + 1);
+}
+
+#[test]
+fn a_sole_must_have_a_size_and_a_finite_pose() {
+    let sole = |length: f64, x: f64| sim_rapier::Sole {
+        link: "foot".into(),
+        pose: nalgebra::Isometry3::translation(x, 0.0, 0.0),
+        length,
+        width: 0.1,
+    };
+    assert!(SimSettings::builder().soles([sole(0.2, 0.0), sole(0.2, 0.0)]).build().is_ok());
+    for (length, x) in [(0.0, 0.0), (-0.2, 0.0), (f64::NAN, 0.0), (0.2, f64::INFINITY)] {
+        let r = SimSettings::builder().soles([sole(0.2, 0.0), sole(length, x)]).build();
+        assert!(
+            matches!(r, Err(SimError::Settings(ref m)) if m.contains("sole on 'foot'")),
+            "{r:?}"
+        );
+    }
 }

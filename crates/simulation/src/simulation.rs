@@ -46,10 +46,18 @@ impl SimulationSettings {
     /// mesh search folders (`package_path`), the rest as [`SimulationSettings::default`].
     pub fn for_config(config: &Config) -> Result<SimulationSettings, SimulationError> {
         let c = &config.robot.config;
-        let left = c.frame_on_link(&c.frames.left_sole).0;
-        let right = c.frame_on_link(&c.frames.right_sole).0;
-        let mut world = SimSettings::from_robot_toml(&c.source, [&left, &right])?;
+        let left = c.frame_on_link(&c.frames.left_sole);
+        let right = c.frame_on_link(&c.frames.right_sole);
+        let mut world = SimSettings::from_robot_toml(&c.source, [&left.0, &right.0])?;
         world.package_path = c.package_path.clone();
+        // The soles the controller plans with, for feet modelled by meshes.
+        world.soles = Some([left, right].map(|(link, pose)| sim_rapier::Sole {
+            link,
+            pose,
+            length: c.feet.length,
+            width: c.feet.width,
+        }));
+        world.validate()?;
         Ok(SimulationSettings { world, ..SimulationSettings::default() })
     }
 
