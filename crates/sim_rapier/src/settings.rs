@@ -265,9 +265,8 @@ impl SimSettings {
             let t = sole.pose.translation.vector;
             let r = sole.pose.rotation.coords;
             let finite = t.iter().chain(r.iter()).all(|v| v.is_finite());
-            if !(finite && sole.length.is_finite() && sole.length > 0.0)
-                || !(sole.width.is_finite() && sole.width > 0.0)
-            {
+            let size = |v: f64| v.is_finite() && v > 0.0;
+            if !(finite && size(sole.length) && size(sole.width)) {
                 return bad(format!(
                     "sole on '{}': pose must be finite, length {} and width {} positive",
                     sole.link, sole.length, sole.width
