@@ -9,7 +9,7 @@
 //! `headsteer::Controller`, `headsteer::Simulation` or `headsteer::log::LogFile` keep working.
 
 pub mod live;
-pub mod meshes;
+pub use runlog::meshes;
 pub mod mouse;
 pub mod offload;
 pub mod plot;

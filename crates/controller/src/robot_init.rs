@@ -550,6 +550,7 @@ pub fn guess(
     let base_h = -(soles[0].2.z + DROP * leg).min(soles[1].2.z + DROP * leg);
     writeln!(out, "\n[simulation]                    # the Rapier world: feet and PD gains derived from the robot").ok();
     writeln!(out, "fall_base_height = {}          # m: 54% of the waist height in half-sitting (hrp2c's 0.35 of 0.65)", r(0.54 * base_h)).ok();
+    writeln!(out, "# flat_soles = true              # (the default) a mesh foot also stands on a plate of [feet] at its sole").ok();
     Ok(Guess { toml: out, notes })
 }
 

@@ -206,8 +206,11 @@ impl Controller {
         let inner = &mut self.inner;
         let states = py
             .detach(|| -> Result<Vec<State>, LogError> {
-                let info = RunInfo::new(name, "run from Python", controller::KINEMATIC);
                 let config = inner.controller().config().clone();
+                let mut info = RunInfo::new(name, "run from Python", controller::KINEMATIC);
+                if log.is_some() {
+                    info = info.robot_meshes(runlog::meshes::robot_meshes(&config));
+                }
                 let mut logger = log
                     .map(|p| Logger::create(p, &config, &inner.view(), &info, Default::default()))
                     .transpose()?;

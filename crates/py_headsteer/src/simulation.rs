@@ -71,9 +71,11 @@ fn run_ticks(
             let props = scene_by_name(scene, &runner.controller().config().robot)
                 .map(|s| s.props().iter().map(prop_box).collect())
                 .unwrap_or_default();
-            let info =
-                RunInfo::new(name, "run from Python", simulation::WORLD).scene(scene).props(props);
             let config = runner.controller().config().clone();
+            let info = RunInfo::new(name, "run from Python", simulation::WORLD)
+                .scene(scene)
+                .props(props)
+                .robot_meshes(runlog::meshes::robot_meshes(&config));
             Some(Logger::create(path, &config, &runner.view(), &info, Default::default())?)
         }
         None => None,

@@ -1,5 +1,7 @@
 """The composed controller from Python: the scenarios, determinism, refused input, errors."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -118,3 +120,40 @@ def test_run_reports_the_touchdowns_the_footsteps_show():
     assert [e["tick"] for e in downs] == list(rises)
     assert all(e["t"] == out["t"][e["tick"]] for e in downs)
     assert downs[0]["message"].startswith("step 1: ")
+
+
+def test_a_log_draws_the_robots_mesh_visuals_on_scene_robot(tmp_path):
+    # Unitree G1 from example-robot-data (a test dependency): its visuals are meshes, which
+    # Foxglove cannot fetch by `package://`; the log carries each as its hull on its link.
+    import json
+    import sysconfig
+    import xml.etree.ElementTree as ET
+
+    import mcap.reader
+
+    share = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix/share/example-robot-data"
+    urdf = share / "robots/g1_description/urdf/g1_29dof_rev_1_0.urdf"
+    visuals = [
+        link.get("name")
+        for link in ET.parse(urdf).getroot().iter("link")
+        for v in link.findall("visual")
+        if v.find("geometry/mesh") is not None
+    ]
+
+    def scene_robot(path):
+        with open(path, "rb") as f:
+            reader = mcap.reader.make_reader(f)
+            return [json.loads(m.data) for _, _, m in reader.iter_messages(topics=["/scene/robot"])]
+
+    g1 = tmp_path / "g1.mcap"
+    hs.Controller(model=str(urdf)).run(np.zeros((10, 6)), log=str(g1))
+    (msg,) = scene_robot(g1)
+    assert [e["frame_id"] for e in msg["entities"]] == visuals
+    assert all(len(e["triangles"][0]["indices"]) >= 12 for e in msg["entities"])  # a solid
+    sim = tmp_path / "sim.mcap"
+    hs.Simulation(model=str(urdf)).run(np.zeros((10, 6)), log=str(sim))
+    assert [e["frame_id"] for e in scene_robot(sim)[0]["entities"]] == visuals
+    # hrp2c's visuals are primitives (Foxglove draws them from the URDF): no such channel.
+    plain = tmp_path / "hrp2c.mcap"
+    hs.Controller().run(np.zeros((10, 6)), log=str(plain))
+    assert scene_robot(plain) == []

@@ -29,6 +29,7 @@
 //! byte-identical file. A metadata record [`META_NAME`] stores what a replay needs: the
 //! robot's TOML and URDF texts, the scenario, the world and (in the Rapier world) the scene.
 
+pub mod meshes;
 mod msg;
 mod read;
 pub mod schema;

@@ -5,8 +5,9 @@
 //! collides with when the mesh is a collision mesh of one hull.
 
 use controller::Config;
-use runlog::LinkMesh;
 use urdf_load::MeshSearch;
+
+use crate::LinkMesh;
 
 /// The robot's URDF as urdf-rs reads it, visuals included; a URDF whose visual elements it
 /// refuses (an empty texture: the model reads it without them, `urdf_load`) comes without
@@ -82,7 +83,7 @@ pub fn robot_meshes(config: &Config) -> Vec<LinkMesh> {
                         rgba: rgba.map(|c| c as f32),
                     });
                 }
-                Err(e) => eprintln!("headsteer: /scene/robot: mesh left out: {e}"),
+                Err(e) => eprintln!("warning: /scene/robot: mesh left out: {e}"),
             }
         }
     }
