@@ -675,8 +675,10 @@ fn view(
         None => Vec::new(),
     };
     let camera = SimulationSettings::for_config(&config).map(|s| s.camera).unwrap_or_default();
+    let meshes = headsteer::meshes::robot_meshes(&config);
     let info = web::CockpitInfo {
         config: &config,
+        meshes: &meshes,
         world: &rec.log.meta.world,
         props: &props,
         camera: &camera,

@@ -529,6 +529,8 @@ where
         )));
     }
     let token = web::new_token()?;
+    // The mesh hulls, once: for the cockpit page and the log's /scene/robot.
+    let meshes = crate::meshes::robot_meshes(config);
     let mut servers = match settings.foxglove {
         Some(addr) => {
             let foxglove = LiveServer::start(addr, &token, "headsteer live")?;
@@ -536,6 +538,7 @@ where
                 Some(addr) => {
                     let info = CockpitInfo {
                         config,
+                        meshes: &meshes,
                         world,
                         props,
                         camera,
@@ -565,7 +568,7 @@ where
     let mut logger = {
         let run = RunInfo::new("live", "live steering over iceoryx2", world)
             .props(props.to_vec())
-            .robot_meshes(crate::meshes::robot_meshes(config));
+            .robot_meshes(meshes);
         let start = runner.view();
         let log_settings = LogSettings::default();
         let tap = servers.as_ref().map(|s| Box::new(s.foxglove.tap()) as Box<dyn runlog::Tap>);

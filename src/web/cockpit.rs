@@ -1,13 +1,13 @@
 //! `/cockpit.json`: everything static the page draws, as plain data (the page parses no URDF
 //! and no mesh format): the robot's visual shapes per link (a mesh as the triangles of its
-//! convex hull), the props, the head camera's optics, the sole size, the safe radius, and
+//! convex hull, the same hulls the log's `/scene/robot` carries), the props, the head camera's optics, the sole size, the safe radius, and
 //! where the WebSocket server is.
 //! `web/README.md` documents the format.
 
 use serde_json::{Value, json};
 
 use controller::Config;
-use runlog::PropBox;
+use runlog::{LinkMesh, PropBox};
 use simulation::Camera;
 
 use super::WebError;
@@ -31,6 +31,9 @@ pub enum Mode {
 pub struct CockpitInfo<'a> {
     /// The robot and its URDF.
     pub config: &'a Config,
+    /// The robot's mesh visuals as their hulls ([`runlog::meshes::robot_meshes`]), computed
+    /// once for the page and the log.
+    pub meshes: &'a [LinkMesh],
     /// `kinematic` or `rapier`.
     pub world: &'a str,
     /// The world's props.
@@ -49,16 +52,16 @@ pub struct CockpitInfo<'a> {
 pub fn cockpit_json(info: &CockpitInfo<'_>) -> Result<String, WebError> {
     let config = info.config;
     let robot = crate::meshes::read_urdf(config).map_err(WebError::Channel)?;
-    let search = crate::meshes::mesh_search(config);
     let links: Vec<Value> = robot
         .links
         .iter()
         .map(|l| {
-            let shapes: Vec<Value> = if l.visual.is_empty() {
-                l.collision.iter().flat_map(|c| collision_shapes(c, &search)).collect()
+            let mut shapes: Vec<Value> = if l.visual.is_empty() {
+                l.collision.iter().flat_map(collision_shapes).collect()
             } else {
-                l.visual.iter().flat_map(|v| visual_shapes(v, &robot.materials, &search)).collect()
+                l.visual.iter().flat_map(|v| visual_shapes(v, &robot.materials)).collect()
             };
+            shapes.extend(info.meshes.iter().filter(|m| m.link == l.name).map(mesh_shape));
             json!({"name": l.name, "shapes": shapes})
         })
         .filter(|l| l["shapes"].as_array().is_some_and(|s| !s.is_empty()))
@@ -99,16 +102,22 @@ pub fn cockpit_json(info: &CockpitInfo<'_>) -> Result<String, WebError> {
     serde_json::to_string(&page).map_err(|e| WebError::Channel(e.to_string()))
 }
 
-/// A visual's shapes: boxes, cylinders and spheres as they are; a capsule as a cylinder and
-/// two spheres; a mesh as its convex hull's triangles (`positions`, `indices`; scaled, f32
-/// values): a few hundred to a few thousand triangles where the file may hold 100 000, the
-/// solid the world collides with when it is a collision mesh of one hull. A mesh that
-/// cannot be found or read is left out with a warning (the page still steers).
-fn visual_shapes(
-    v: &urdf_rs::Visual,
-    materials: &[urdf_rs::Material],
-    search: &urdf_load::MeshSearch,
-) -> Vec<Value> {
+/// A mesh visual as its convex hull's triangles (`positions`, `indices`; scaled, f32 values):
+/// a few hundred to a few thousand triangles where the file may hold 100 000, the solid the
+/// world collides with when it is a collision mesh of one hull. A mesh that cannot be found
+/// or read is not among the meshes (left out with a warning; the page still steers).
+fn mesh_shape(m: &LinkMesh) -> Value {
+    let positions: Vec<f32> = m.vertices.iter().flatten().map(|x| *x as f32).collect();
+    let indices: Vec<u32> = m.triangles.iter().flatten().copied().collect();
+    json!({
+        "type": "mesh", "positions": positions, "indices": indices,
+        "xyz": m.position, "quat": m.orientation, "rgba": m.rgba,
+    })
+}
+
+/// A visual's primitive shapes: boxes, cylinders and spheres as they are; a capsule as a
+/// cylinder and two spheres; nothing for a mesh ([`mesh_shape`]).
+fn visual_shapes(v: &urdf_rs::Visual, materials: &[urdf_rs::Material]) -> Vec<Value> {
     use urdf_rs::Geometry as G;
     let rgba = crate::meshes::colour(v.material.as_ref(), materials);
     let (xyz, rpy) = (v.origin.xyz.0, v.origin.rpy.0);
@@ -133,34 +142,19 @@ fn visual_shapes(
             shape(json!({"type": "sphere", "radius": radius}), [0.0, 0.0, length / 2.0]),
             shape(json!({"type": "sphere", "radius": radius}), [0.0, 0.0, -length / 2.0]),
         ],
-        G::Mesh { filename, scale } => {
-            let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
-            match crate::meshes::mesh_hull(filename, scale, search) {
-                Ok(sim_rapier::ConvexPart { vertices, triangles }) => {
-                    let positions: Vec<f32> =
-                        vertices.iter().flatten().map(|x| *x as f32).collect();
-                    let indices: Vec<u32> = triangles.iter().flatten().copied().collect();
-                    let mesh = json!({"type": "mesh", "positions": positions, "indices": indices});
-                    vec![shape(mesh, [0.0; 3])]
-                }
-                Err(e) => {
-                    eprintln!("headsteer: cockpit: mesh left out: {e}");
-                    Vec::new()
-                }
-            }
-        }
+        G::Mesh { .. } => Vec::new(),
     }
 }
 
 /// A collision's shapes, drawn in the default grey (a link without visuals).
-fn collision_shapes(c: &urdf_rs::Collision, search: &urdf_load::MeshSearch) -> Vec<Value> {
+fn collision_shapes(c: &urdf_rs::Collision) -> Vec<Value> {
     let visual = urdf_rs::Visual {
         name: None,
         origin: c.origin.clone(),
         geometry: c.geometry.clone(),
         material: None,
     };
-    visual_shapes(&visual, &[], search)
+    visual_shapes(&visual, &[])
 }
 
 #[cfg(test)]
@@ -168,8 +162,10 @@ mod tests {
     use super::*;
 
     fn page(config: &Config) -> Value {
+        let meshes = crate::meshes::robot_meshes(config);
         let info = CockpitInfo {
             config,
+            meshes: &meshes,
             world: "kinematic",
             props: &[],
             camera: &Camera::default(),
