@@ -641,15 +641,20 @@ impl<W: Write + Seek> Logger<W> {
     }
 }
 
+/// A pose from a position (m) and an `[x, y, z, w]` quaternion.
+fn fx_pose(position: [f64; 3], orientation: [f64; 4]) -> FxPose {
+    let [x, y, z, w] = orientation;
+    FxPose {
+        position: V3::new(position[0], position[1], position[2]),
+        orientation: Q4 { x: x as f32, y: y as f32, z: z as f32, w: w as f32 },
+    }
+}
+
 /// A mesh visual as a triangle list (one entity a visual, `robot/LINK/INDEX`).
 fn triangles(m: &LinkMesh) -> Triangles {
-    let [x, y, z, w] = m.orientation;
     let [r, g, b, a] = m.rgba;
     Triangles {
-        pose: FxPose {
-            position: V3::new(m.position[0], m.position[1], m.position[2]),
-            orientation: Q4 { x: x as f32, y: y as f32, z: z as f32, w: w as f32 },
-        },
+        pose: fx_pose(m.position, m.orientation),
         points: m.vertices.iter().map(|v| V3::new(v[0], v[1], v[2])).collect(),
         color: Color::rgba(r, g, b, a),
         colors: [],
@@ -658,13 +663,9 @@ fn triangles(m: &LinkMesh) -> Triangles {
 }
 
 fn prop_cube(p: &PropBox) -> Primitive {
-    let [x, y, z, w] = p.orientation;
     let [r, g, b, a] = p.rgba;
     Primitive {
-        pose: FxPose {
-            position: V3::new(p.position[0], p.position[1], p.position[2]),
-            orientation: Q4 { x: x as f32, y: y as f32, z: z as f32, w: w as f32 },
-        },
+        pose: fx_pose(p.position, p.orientation),
         size: V3::new(p.size[0], p.size[1], p.size[2]),
         color: Color::rgba(r, g, b, a),
     }

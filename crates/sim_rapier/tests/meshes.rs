@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use sim_rapier::{CollisionShape, Scene, SimError, SimSettings, Urdf, World};
+use sim_rapier::{CollisionShape, Scene, SimError, SimSettings, SimSettingsBuilder, Urdf, World};
 
 #[path = "../../urdf_load/tests/support/robot_data.rs"]
 mod data;
@@ -361,19 +361,23 @@ fn outside(planes: &[(Vector3<f64>, f64)], p: &Point3<f64>) -> f64 {
 }
 
 /// Builds `relative`'s world and checks every collision against the test's own reading.
-fn third_party(relative: &str, feet: [&str; 2]) -> (usize, usize, f64) {
-    let (path, text) = data::urdf(relative);
+/// The world of one of example-robot-data's URDFs with `settings` (feet and the package
+/// folder set here), standing 1.5 m up.
+fn package_world(relative: &str, feet: [&str; 2], settings: SimSettingsBuilder) -> World {
+    let (path, _) = data::urdf(relative);
     // `package://example-robot-data/…` is the folder `share/example-robot-data`.
     let share = data::robots_dir().join("../..");
-    let settings = SimSettings::builder()
-        .feet(feet[0], feet[1])
-        .package_path(std::slice::from_ref(&share))
-        .build()
-        .unwrap();
+    let settings =
+        settings.feet(feet[0], feet[1]).package_path(std::slice::from_ref(&share)).build().unwrap();
     let base = Isometry3::translation(0.0, 0.0, 1.5);
-    let w = World::new(Urdf::File(&path), settings, &BTreeMap::new(), &base, &Scene::empty())
-        .unwrap_or_else(|e| panic!("{e}"));
-    let shapes = w.collision_shapes();
+    World::new(Urdf::File(&path), settings, &BTreeMap::new(), &base, &Scene::empty())
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn third_party(relative: &str, feet: [&str; 2]) -> (usize, usize, f64) {
+    let (_, text) = data::urdf(relative);
+    let share = data::robots_dir().join("../..");
+    let shapes = package_world(relative, feet, SimSettings::builder()).collision_shapes();
     let mine = collisions(&text);
     assert_eq!(shapes.len(), mine.len(), "one shape per <collision>");
     let (mut meshes, mut decomposed, mut worst) = (0, 0, f64::MIN);
@@ -447,25 +451,14 @@ fn g1_world_holds_every_collision_and_its_hulls_bound_the_meshes() {
 
 /// A world of `relative` with sole rectangles on `feet` (at `z` in each link, 0.2 × 0.1 m).
 fn with_soles(relative: &str, feet: [&str; 2], z: f64, flat: bool) -> Vec<CollisionShape> {
-    let (path, _) = data::urdf(relative);
-    let share = data::robots_dir().join("../..");
     let sole = |link: &str| sim_rapier::Sole {
         link: link.into(),
         pose: Isometry3::translation(0.01, 0.0, z),
         length: 0.2,
         width: 0.1,
     };
-    let settings = SimSettings::builder()
-        .feet(feet[0], feet[1])
-        .package_path(std::slice::from_ref(&share))
-        .soles([sole(feet[0]), sole(feet[1])])
-        .flat_soles(flat)
-        .build()
-        .unwrap();
-    let base = Isometry3::translation(0.0, 0.0, 1.5);
-    let w = World::new(Urdf::File(&path), settings, &BTreeMap::new(), &base, &Scene::empty())
-        .unwrap_or_else(|e| panic!("{e}"));
-    w.collision_shapes()
+    let settings = SimSettings::builder().soles([sole(feet[0]), sole(feet[1])]).flat_soles(flat);
+    package_world(relative, feet, settings).collision_shapes()
 }
 
 #[test]
