@@ -22,14 +22,14 @@ pub fn read_urdf(config: &Config) -> Result<urdf_rs::Robot, String> {
 }
 
 /// Where the robot's meshes are looked for.
-pub fn mesh_search(config: &Config) -> MeshSearch {
+fn mesh_search(config: &Config) -> MeshSearch {
     let cfg = &config.robot.config;
     MeshSearch::new(cfg.urdf.parent(), &cfg.package_path).with_ros_package_path()
 }
 
 /// The convex hull of a mesh file (`scale` applied): vertices (m) and counter-clockwise
 /// triangles.
-pub fn mesh_hull(
+fn mesh_hull(
     filename: &str,
     scale: [f64; 3],
     search: &MeshSearch,
